@@ -88,7 +88,8 @@ static int grid_evaluation(const lhd_vehicle *veh, const lhd_ensemble *ens, cons
     const lhd_scenario *sc = &ens->scenarios[s];
     lhd_model m;
     status = lhd_model_assemble(veh, sc->load_case, &m, NULL, 0);
-    lhd_response_input in = {.speed_m_s = sc->speed_m_s, .road = &sc->road};
+    lhd_response_input in = {.speed_m_s = sc->speed_m_s, .road = &sc->road,
+                             .force_scale = sc->force_scale};
     if (!status) status = lhd_response_psd(veh, &m, &in, grid, NUMPY_GRID_POINTS, psd);
     lhd_model_free(&m);
     for (size_t a = 0; a < 3 && !status; a++) {

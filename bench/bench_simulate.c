@@ -62,9 +62,9 @@ int main(int argc, char **argv) {
     return 1;
   }
   printf("default vehicle %s, scenario %s, %zu DOF (%zu states), %zu end-stops, lift-off %s, "
-         "%g s simulated at %g Hz output\n",
-         st.vehicle.name, sc->name, m.n, 2 * m.n, sp.n_end_stops, sp.tyre_lift_off ? "on" : "off",
-         duration, sp.rate_hz);
+         "%zu operating forces, %g s simulated at %g Hz output\n",
+         st.vehicle.name, sc->name, m.n, 2 * m.n + m.n_series, sp.n_end_stops,
+         sp.tyre_lift_off ? "on" : "off", m.n_forces, duration, sp.rate_hz);
   double c0 = cpu_s();
   lhd_profile *prof;
   lhd_profile_config pc = {.speed_m_s = sc->speed_m_s, .t_begin_s = -sp.warmup_s,
@@ -83,7 +83,9 @@ int main(int argc, char **argv) {
                                .warmup_s = sp.warmup_s, .road = road_input, .road_user = prof,
                                .max_step_s = 1.0 / info.f_max_hz, .end_stops = sp.end_stops,
                                .n_end_stops = sp.n_end_stops, .tyre_lift_off = sp.tyre_lift_off,
-                               .bucket = with_bucket ? &bucket : NULL};
+                               .bucket = with_bucket ? &bucket : NULL,
+                               .speed_m_s = sc->speed_m_s, .operating_forces = true,
+                               .force_seed = sp.seed, .force_scale = sc->force_scale};
     lhd_simulate *sim;
     lhd_simulate_result res = {.stop_impacts = impacts};
     if (lhd_simulate_create(&st.vehicle, &m, &cfg, &sim, msg, sizeof msg)) {

@@ -73,7 +73,8 @@ int lhd_ensemble_evaluate(const lhd_vehicle *vehicle, const lhd_ensemble *ensemb
       r.status[s] = model_status[l];
       continue;
     }
-    lhd_response_input in = {.speed_m_s = sc->speed_m_s, .road = &sc->road};
+    lhd_response_input in = {.speed_m_s = sc->speed_m_s, .road = &sc->road,
+                             .force_scale = sc->force_scale};
     lhd_response_result res = {.output_rms = r.output_rms + s * no};
     r.status[s] = lhd_response_evaluate(vehicle, &models[l], outs[l], n_outs[l], &in, method, &res);
     for (size_t o = 0; o < no; o++) r.output_static[s * no + o] = outs[l][o].static_value;

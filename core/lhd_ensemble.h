@@ -18,6 +18,8 @@ typedef struct {
   lhd_road road;
   double speed_m_s;         /* > 0 */
   double hours;             /* daily exposure in this scenario, h (> 0) */
+  double force_scale[LHD_OPERATING_FORCES_MAX]; /* multiplier of each operating force's r.m.s.
+                               in this scenario (vehicle order; 1 unless the study says) */
 } lhd_scenario;
 
 typedef struct {

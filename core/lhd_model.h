@@ -1,6 +1,9 @@
 /* lhd_model.h - linear small-motion model of a vehicle about its static equilibrium, for one
- * load case: M q'' + C q' + K q = Bk u + Bc u' + F, with u the vertical road displacement at
- * each road contact (DESIGN.md section 3.1).
+ * load case: M q'' + C q' + K q + sum_m d_m^T k_m s_m = Bk u + Bc u' + Bf f, with u the vertical
+ * road displacement at each road contact, f the operating forces, and s_m the spring deflection
+ * of series branch m (c_m (delta_m' - s_m') = k_m s_m, delta_m = d_m q (+ u at a road contact
+ * along z); DESIGN.md section 3.1). The first-order form all evaluations use is in
+ * lhd_state_space.h.
  *
  * Each rigid body contributes its active DOFs about its CG (with the load case's payload merged
  * in). A point p of body i moves by G_i(p) q_i, G_i(p) = [I3 | -skew(p - r_i)]. A connection
@@ -20,6 +23,19 @@
 #include <stddef.h>
 
 #include "lhd_vehicle.h"
+
+/* A series spring-damper of the assembled model (a connection's Maxwell branch or a rolling
+ * tyre's slip branch). */
+typedef struct {
+  int connection;            /* connection index */
+  int direction;             /* enum lhd_dof of the relative motion it acts along */
+  int contact;               /* road contact whose displacement enters delta (z branch of a road
+                                contact), else -1 */
+  double k;                  /* series spring, N/m or N m/rad */
+  double c;                  /* speed-independent series damping, N s/m or N m s/rad */
+  double c_speed;            /* speed-proportional part: the damper is c + c_speed / v, N (a
+                                rolling tyre's slip stiffness C = coefficient * static load) */
+} lhd_model_series;
 
 typedef struct {
   size_t n;                  /* independent DOFs */
@@ -48,8 +64,20 @@ typedef struct {
   double *static_q;          /* [n] static deflection under gravity, K^-1 F, m and rad */
   double *static_force;      /* [n_connections x 6] static connection force on body a, N, N m
                                 (row-major: static_force[i*6 + r]) */
+  size_t n_series;
+  lhd_model_series *series;  /* [n_series] series branches */
+  double *series_map;        /* [n_series x n] row-major: delta_m = sum_j series_map[m*n + j] q_j
+                                (+ the road displacement of series[m].contact) */
+  size_t n_pos;              /* position coordinates the springs feel: n when K is positive
+                                definite, else rank K (motions only series branches restrain,
+                                e.g. the fore-aft travel of a machine on rolling tyres) */
+  double *pos_basis;         /* [n x n_pos] orthonormal basis of range(K), q = pos_basis p plus a
+                                motion no spring feels (identity when n_pos = n) */
+  size_t n_forces;           /* operating forces (the vehicle's, in order) */
+  double *Bf;                /* [n x n_forces] generalized force per N of each operating force */
   int has_seat;              /* 1 when the vehicle names a seat point */
-  double *seat_map;          /* [3 x n] seat point x/y/z displacement per DOF (NULL if no seat) */
+  double *seat_map;          /* [3 x n] seat point displacement per DOF along the operator's
+                                ISO x, y, z (the seat's yaw applied; NULL if no seat) */
   size_t load_case;          /* index into the vehicle's load cases */
 } lhd_model;
 

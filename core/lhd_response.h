@@ -15,6 +15,9 @@
  *    critically damped mode) the evaluation is done by the frequency path instead
  *    (lhd_response_result.grid_points > 0 then says so).
  *
+ * Operating forces (lhd_vehicle.h) are inputs beside the road, independent of it and of each
+ * other: a band-pass PSD in the frequency path, a two-state shaping filter in the covariance path.
+ *
  * Constraint outputs: for every connection that is not a road contact, the relative
  * displacement along each translational direction with stiffness ("seat_dz", m); for every road
  * contact, the dynamic tyre load k_z * (tyre deflection) ("tyre_fl_load", N; the tyre's spring
@@ -62,6 +65,8 @@ typedef struct {
                              every step, used to check convergence) */
   const int *weightings;  /* [3] per-axis enum lhd_weighting, or LHD_RESPONSE_UNWEIGHTED;
                              NULL = ISO 2631-1 seated health: Wd, Wd, Wk */
+  const double *force_scale; /* [n_forces] multiplier of each operating force's r.m.s., >= 0;
+                                NULL = 1 (the vehicle's intensities) */
 } lhd_response_input;
 
 typedef struct {

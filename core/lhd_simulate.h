@@ -4,16 +4,31 @@
  * weightings and metrics.
  *
  * Equations (about the static equilibrium of the load case, as lhd_model.h):
- *   M q'' + C q' + K q = Bk u(t) + Bc u'(t) + F_bucket(t) + sum_e F_e(q, q', t)
- * where every nonlinear element e acts along one relative coordinate of a connection,
+ *   M q'' + C q' + K q + sum_m d_m^T k_m s_m = Bk u(t) + Bc u'(t) + Bf f(t) + F_bucket(t)
+ *                                              + sum_e F_e(q, q', t)
+ *   s_m' = d_m q' (+ u'_p) - k_m / c_m(v) s_m,   c_m(v) = c_m + c_speed_m / v
+ * The state is [q, q', s]: the n DOFs, their velocities and the deflection s_m of the spring of
+ * every series branch m of the model (a connection's Maxwell branch, a rolling tyre's x/y slip
+ * branch; d_m = model->series_map row m, u_p the road displacement of its contact when it has
+ * one). The series springs start undeflected (they carry no static load). The rolling tyres'
+ * slip dampers C / v need the speed v (config speed_m_s). K may be singular (a machine on
+ * rolling tyres drifts freely fore-aft): the integration keeps the full q and q' and does not
+ * care. f are the vehicle's operating forces, synthesized (below) when config operating_forces
+ * is set, applied through model->Bf.
+ *
+ * Every nonlinear element e acts along one relative coordinate of a connection,
  * delta = D_r q (+ u_p for the vertical direction of road contact p), with a force f on body a
  * (positive = compression for "a carried by b", lhd_model.h) entering as F_e = -D_r^T f:
  *  - end-stop (per connection direction): free travel `compression_m` (delta > 0) and
  *    `extension_m` (delta < 0) from the static position; beyond it a Kelvin-Voigt stop with
  *    penetration p = |delta| - travel: f = +-max(0, k_s p + c_s p') (it pushes, never pulls);
  *  - tyre lift-off (per road contact): the vertical force is unilateral,
- *    F_z = max(0, F_static + k_z delta_z + c_z delta_z'); while it is 0 the contact carries no
- *    force in any direction (the linear model's x/y tyre forces are removed too);
+ *    F_z = max(0, F_static + k_z delta_z + c_z delta_z' + k_m s_m of its z series branches);
+ *    while it is 0 the contact carries no force in any direction: the linear model's x/y tyre
+ *    forces are removed too, and so are the forces of every series branch of the contact's
+ *    connection (its rolling slip branches included). Such a branch's deflection keeps following
+ *    its equation while lifted (as the removed x/y deflections do), so its force returns with
+ *    the touch-down and F_z stays continuous for the switch;
  *  - smoothed Coulomb friction: f = F_c tanh(delta' / v_s).
  * The piecewise definitions are handled exactly as a hybrid system: the element states
  * (free/contact, lifted/on ground) are frozen between events, CVODE's root finding locates
@@ -26,21 +41,43 @@
  * payload's weight m g is added too (ramped in linearly over the contact time, then held).
  * Pulse starts and ends are integration breakpoints.
  *
+ * Operating forces (lhd_vehicle.h, spectrum lhd_operating_force_psd): each is synthesized as a
+ * sum of sinusoids on the uniform frequency lines f_k = k / T, k = 1 .. floor(f_max T), with T
+ * the output duration (samples / rate) and f_max = force_f_max_hz (default 100 Hz, the upper
+ * band limit of the ISO 2631-1 weightings; the second-order band-pass falls off only as f^-2
+ * above its centre), amplitudes sqrt(2 G_F(f_k) / T) and phases uniform from force_seed (an
+ * independent stream per force). The force is periodic with period T, so the warm-up sees the
+ * end of the record (faded in like the road); it is tabulated with its exact slope by one FFT
+ * (8 points per shortest period) and read by cubic Hermite interpolation (amplitude error
+ * below 1e-3 at f_max, less below). Its mean square over the output samples is exactly
+ * sum_k G_F(f_k) / T (the lines are orthogonal over T; f_max < rate / 2): there is no
+ * statistical error in the r.m.s. over the run, only the power outside the lines, about
+ * (4 zeta / pi) (f_c / f_max) rms^2 above f_max and (4 zeta / 3 pi) (1 / (T f_c))^3 rms^2 below
+ * the first line, plus a rectangle-rule error that is small once T >> 1 / (zeta f_c)
+ * (lhd_simulate_get_force_info gives the exact value). The phases make the waveform random:
+ * peaks, VDV and the r.m.s. over parts of the run vary with the seed. A linear response's mean
+ * square over the run is likewise sum_k |H(f_k)|^2 G_F(f_k) / T once the start-up transient has
+ * decayed; compared with a Gaussian process its scatter is far below 1 / (2 sqrt(B_e T)).
+ * With operating forces the maximum step is at most 1 / f_max.
+ *
  * Integrator: CVODE BDF with Newton iteration, dense direct linear solver (SUNLinSol_Dense; no
  * LAPACK-backed SUNDIALS solver is packaged on Debian) and an analytic Jacobian (the linear
- * part plus the active element terms); maximum step from the config (the CLI uses the road's
- * shortest wavelength / speed). The road is faded in over a warm-up before t = 0 (raised
- * cosine) so the run starts without a start-up shock; outputs and metrics cover 0..duration.
+ * part, the series branches' coupling and relaxation, plus the active element terms); maximum
+ * step from the config (the CLI uses the road's shortest wavelength / speed). The road is faded
+ * in over a warm-up before t = 0 (raised cosine) so the run starts without a start-up shock;
+ * outputs and metrics cover 0..duration.
  *
  * Outputs at the fixed rate: seat-pad acceleration x, y, z (kinematic, m/s^2: gravity NOT
  * included - add 9.80665 to z for what an accelerometer reads), the travel and stop force of
- * every end-stop, the vertical load of every road contact (total, static included).
+ * every end-stop, the vertical load of every road contact (total, static included), the series
+ * springs' deflections and the operating forces.
  */
 #ifndef LHD_SIMULATE_H
 #define LHD_SIMULATE_H
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdint.h>
 
 #include "lhd_model.h"
 #include "lhd_vehicle.h"
@@ -51,6 +88,8 @@
 #define LHD_SIMULATE_ATOL_DEFAULT 1e-9    /* m and rad (velocities: 10 times this per s) */
 #define LHD_SIMULATE_MAX_STEPS_DEFAULT 20000 /* CVODE steps per output interval */
 #define LHD_SIMULATE_MAX_EVENTS 10000     /* element switches per output interval (chatter) */
+#define LHD_SIMULATE_FORCE_F_MAX_DEFAULT 100.0 /* Hz, highest operating-force line */
+#define LHD_SIMULATE_FORCE_MAX_POINTS (1u << 24) /* force table limit (about 5.8 h at 100 Hz) */
 
 /* Road displacement u_m[p] (m) and velocity udot_m_s[p] (m/s) at every road contact p (model
  * order) at time t_s. Return 0, or nonzero to stop the run (LHD_EINTERRUPTED).
@@ -103,6 +142,8 @@ typedef struct {
   const double *travel_m;      /* [n_end_stops] delta along the stop axis (m, + compression) */
   const double *stop_force_N;  /* [n_end_stops] stop force on body a (N, + compressive) */
   const double *tyre_load_N;   /* [n_contacts] vertical load, static included (N) */
+  const double *series_deflection_m; /* [n_series] series springs' deflections s (m, rad) */
+  const double *operating_force_N;   /* [n_forces] operating forces (N; 0 when off) */
   double bucket_force_N;       /* bucket force magnitude (downward), N */
 } lhd_simulate_sample;
 
@@ -122,6 +163,14 @@ typedef struct {
   size_t n_friction;
   const lhd_simulate_bucket *bucket;      /* NULL: no impacts */
   bool tyre_lift_off;          /* unilateral road contacts */
+  double speed_m_s;            /* scenario speed v, m/s, for the slip dampers c + c_speed / v:
+                                  > 0 required when a series branch has c_speed > 0, else
+                                  ignored (0 allowed) */
+  bool operating_forces;       /* apply the vehicle's operating forces (synthesized, above) */
+  uint64_t force_seed;         /* their phases */
+  double force_f_max_hz;       /* highest line, Hz, 0 = 100 Hz; < rate / 2 */
+  const double *force_scale;   /* [n_forces] multiplier of each force's r.m.s. (>= 0; NULL:
+                                  1), e.g. a scenario's; read at lhd_simulate_create */
   const double *q0;            /* [n] initial DOFs at t = -warmup (NULL: static equilibrium) */
   const double *qdot0;         /* [n] initial velocities (NULL: 0) */
   double rtol;                 /* 0 = LHD_SIMULATE_RTOL_DEFAULT */
@@ -155,18 +204,39 @@ typedef struct {
 
 typedef struct lhd_simulate lhd_simulate;
 
+/* The synthesis of one operating force (lhd_simulate_get_force_info). */
+typedef struct {
+  size_t lines;                /* sinusoids (0 when the forces are off) */
+  double f_min_hz, f_max_hz;   /* first and last line, Hz (1 / T and lines / T) */
+  double period_s;             /* T, the output duration */
+  size_t points;               /* table points per period (a power of two) */
+  double target_rms_N;         /* the force's rms_N */
+  double rms_N;                /* r.m.s. of the synthesis over the output samples:
+                                  sqrt(sum_k G_F(f_k) / T) */
+} lhd_simulate_force_info;
+
 /* Prepare a run of `model` (assembled from `vehicle`, which must name a seat point). The
  * config and the arrays it points to are copied except the callbacks' user pointers, q0 and
  * qdot0 (read at lhd_simulate_run). On success *out owns the simulator.
+ * The operating forces are synthesized here (memory: 16 bytes per table point and force, plus
+ * 40 per point while synthesizing).
  * Errors: LHD_EINVAL (NULL, no seat, bad durations/rates/tolerances, an element on a bad
- * connection/axis or with bad values, a bucket body out of range; `why` gets the reason),
- * LHD_ERANGE (rate outside the weighting filters' range), LHD_ENOMEM, LHD_ELAPACK. */
+ * connection/axis or with bad values, a bucket body out of range, a missing, negative or
+ * non-finite speed where a slip damper needs it, a series branch without damper, bad operating
+ * forces or force band; `why` gets the reason), LHD_ERANGE (rate outside the weighting
+ * filters' range, a force table above LHD_SIMULATE_FORCE_MAX_POINTS), LHD_ENOMEM,
+ * LHD_ELAPACK. */
 int lhd_simulate_create(const lhd_vehicle *vehicle, const lhd_model *model,
                         const lhd_simulate_config *config, lhd_simulate **out, char *why,
                         size_t why_size);
 
 /* Free; NULL is a no-op. */
 void lhd_simulate_destroy(lhd_simulate *sim);
+
+/* Describe the synthesis of operating force `force` (model order). Errors: LHD_EINVAL (NULL,
+ * index out of range). */
+int lhd_simulate_get_force_info(const lhd_simulate *sim, size_t force,
+                                lhd_simulate_force_info *out);
 
 /* Run from t = -warmup to duration, delivering samples to on_sample and filling *result (its
  * stop_impacts pointer is kept). May be called again for an identical rerun.

@@ -30,6 +30,32 @@ typedef struct {
   unsigned dof_mask;            /* bit (1u << enum lhd_dof) set: that DOF is active */
 } lhd_body;
 
+/* A series spring-damper (Maxwell branch) acting along one relative direction of a
+ * connection, in parallel with the connection's own k and c: a spring k in series with a damper
+ * c. It carries no static load (the damper relaxes), adds one first-order state (the spring's
+ * deflection s: c (delta' - s') = k s, force k s) and has the complex stiffness
+ * k c i w / (k + c i w). Parameter names "<param>.series_k<dir>", "<param>.series_c<dir>". */
+typedef struct {
+  int direction;                /* enum lhd_dof */
+  double k;                     /* series spring, N/m or N m/rad, > 0 */
+  double c;                     /* series damper, N s/m or N m s/rad, > 0 */
+} lhd_maxwell;
+
+/* At most one series branch per direction of a connection. */
+#define LHD_MAXWELL_MAX LHD_DOF_COUNT
+
+/* The in-plane behaviour of a rolling tyre on a road contact: in x (longitudinal) and y
+ * (lateral) the carcass spring in series with a slip damper C/v, v the scenario's speed, where
+ * the slip stiffness C = coefficient * Fz follows the tyre's static load Fz in the load case
+ * (C_kappa per unit slip longitudinally, C_alpha per radian laterally). The relaxation length
+ * is C / k_carcass. Parameter names "<param>.carcass_kx", "<param>.carcass_ky",
+ * "<param>.c_kappa_per_load", "<param>.c_alpha_per_load". */
+typedef struct {
+  int enabled;                  /* 1: x and y are slip-based (the connection's kx ky cx cy are 0) */
+  double carcass_k[2];          /* carcass stiffness x, y, N/m, > 0 */
+  double slip_per_load[2];      /* C_kappa / Fz (1 per unit slip), C_alpha / Fz (1 per rad), > 0 */
+} lhd_rolling_tyre;
+
 typedef struct {
   char name[LHD_NAME_MAX];      /* unique among connections */
   char param[LHD_NAME_MAX];     /* parameter prefix, e.g. "cab_mount" for four mounts; design
@@ -44,7 +70,29 @@ typedef struct {
   enum lhd_track track;         /* road connections: which wheel track the contact runs in */
   double stroke_m;              /* free travel along z (end stop to end stop), m; 0 = none given
                                    (seat suspensions: the manufacturer's stroke) */
+  lhd_maxwell maxwell[LHD_MAXWELL_MAX]; /* [n_maxwell] series branches, distinct directions */
+  size_t n_maxwell;
+  lhd_rolling_tyre rolling;     /* road contacts only */
 } lhd_connection;
+
+/* Most operating forces a vehicle may have. */
+#define LHD_OPERATING_FORCES_MAX 16
+
+/* An operating force (traction/braking fluctuation, bucket forces) at a point of a body: a
+ * stationary random force along one vehicle axis whose one-sided PSD is a second-order band-pass
+ *   G_F(f) = 2 q |H(i 2 pi f)|^2,  H(s) = 2 zeta w_c s / (s^2 + 2 zeta w_c s + w_c^2),
+ *   q = rms^2 / (zeta w_c)  (so that the integral of G_F over f is rms^2),
+ * independent of the road and of the other forces. Its intensity is the named parameter
+ * "<name>.rms_force". */
+typedef struct {
+  char name[LHD_NAME_MAX];      /* unique among operating forces */
+  int body;                     /* index into lhd_vehicle.bodies */
+  double point_m[3];            /* point of application, vehicle frame, m */
+  int direction;                /* LHD_DOF_X, _Y or _Z (vehicle frame) */
+  double rms_N;                 /* r.m.s. force, N, >= 0 */
+  double centre_hz;             /* band-pass centre frequency f_c = w_c / 2 pi, Hz, > 0 */
+  double damping_ratio;         /* band-pass damping ratio zeta (bandwidth 2 zeta f_c), > 0 */
+} lhd_operating_force;
 
 typedef struct {
   char name[LHD_NAME_MAX];
@@ -72,6 +120,12 @@ typedef struct {
   size_t n_load_cases;
   int seat_body;                /* body whose point is the seat-pad output, -1 = none given */
   double seat_point_m[3];       /* seat-pad (operator interface) point, vehicle frame, m */
+  double seat_yaw_deg;          /* the operator's facing direction, degrees counter-clockwise
+                                   from the vehicle's x (90: facing left); the seat output's ISO
+                                   x and y axes follow the operator */
+  lhd_operating_force *operating_forces; /* [n_operating_forces <= LHD_OPERATING_FORCES_MAX],
+                                            owned */
+  size_t n_operating_forces;
   lhd_provenance *provenance;   /* [n_provenance], owned */
   size_t n_provenance;
 } lhd_vehicle;
@@ -87,8 +141,9 @@ int lhd_vehicle_body_index(const lhd_vehicle *vehicle, const char *name);
 int lhd_vehicle_load_case_index(const lhd_vehicle *vehicle, const char *name);
 
 /* Named model parameters. `name` is "<param>.<field>" where field is one of kx ky kz krx kry krz
- * cx cy cz crx cry crz (every connection whose param prefix matches is addressed), or
- * "<body>.mass". lhd_vehicle_param_get returns the value of the first match; _set sets all
+ * cx cy cz crx cry crz, series_k<dir> series_c<dir> (a series branch), carcass_kx carcass_ky
+ * c_kappa_per_load c_alpha_per_load (a rolling tyre) - every connection whose param prefix
+ * matches is addressed -, "<body>.mass", or "<force>.rms_force". lhd_vehicle_param_get returns the value of the first match; _set sets all
  * matches. Errors: LHD_ENOTFOUND (unknown name), LHD_EINVAL (set: negative or non-finite). */
 int lhd_vehicle_param_get(const lhd_vehicle *vehicle, const char *name, double *value);
 int lhd_vehicle_param_set(lhd_vehicle *vehicle, const char *name, double value);

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "lhd_constants.h"
 #include "lhd_error.h"
 #include "message_impl.h"
 
@@ -30,6 +31,10 @@ void lhd_model_free(lhd_model *model) {
   free(model->static_q);
   free(model->static_force);
   free(model->seat_map);
+  free(model->series);
+  free(model->series_map);
+  free(model->pos_basis);
+  free(model->Bf);
   memset(model, 0, sizeof *model);
 }
 
@@ -182,8 +187,10 @@ static void reduce_rows(const double *in, size_t rows, size_t n_full, const doub
     }
 }
 
-/* Dominant "body.dof" of the eigenvector of K with the smallest eigenvalue, for messages. */
-static void describe_soft_direction(const lhd_model *model, char *why, size_t why_size) {
+/* Dominant "body.dof" of the eigenvector of the stiffness Kmat (n x n) with the smallest
+ * eigenvalue, for messages. */
+static void describe_soft_direction(const lhd_model *model, const double *Kmat, char *why,
+                                    size_t why_size) {
   size_t n = model->n;
   double *K = malloc(n * n * sizeof *K), *w = malloc(n * sizeof *w);
   if (!K || !w || !why) {
@@ -191,7 +198,7 @@ static void describe_soft_direction(const lhd_model *model, char *why, size_t wh
     free(w);
     return;
   }
-  memcpy(K, model->K, n * n * sizeof *K);
+  memcpy(K, Kmat, n * n * sizeof *K);
   if (LAPACKE_dsyev(LAPACK_COL_MAJOR, 'V', 'U', (lapack_int)n, K, (lapack_int)n, w) == 0) {
     size_t big = 0;
     for (size_t i = 1; i < n; i++)
@@ -205,6 +212,185 @@ static void describe_soft_direction(const lhd_model *model, char *why, size_t wh
   }
   free(K);
   free(w);
+}
+
+/* The series branches: each connection's Maxwell branches and, for a rolling tyre, its x and y
+ * slip branches (their dampers are set by rolling_tyre_slip once the static loads are known).
+ * Rows are the connection's deflection rows. */
+static int series_assemble(const lhd_vehicle *veh, lhd_model *model, char *why, size_t why_size) {
+  size_t n = model->n, count = 0;
+  for (size_t i = 0; i < veh->n_connections; i++)
+    count += veh->connections[i].n_maxwell + (veh->connections[i].rolling.enabled ? 2 : 0);
+  model->n_series = count;
+  model->series = calloc(count ? count : 1, sizeof *model->series);
+  model->series_map = calloc((count ? count : 1) * n, sizeof *model->series_map);
+  if (!model->series || !model->series_map) return LHD_ENOMEM;
+  size_t m = 0, contact = 0;
+  for (size_t i = 0; i < veh->n_connections; i++) {
+    const lhd_connection *conn = &veh->connections[i];
+    int is_contact = conn->body_b == LHD_ROAD;
+    for (size_t b = 0; b < conn->n_maxwell + (conn->rolling.enabled ? 2u : 0u); b++, m++) {
+      lhd_model_series *br = &model->series[m];
+      br->connection = (int)i;
+      br->contact = -1;
+      if (b < conn->n_maxwell) {
+        br->direction = conn->maxwell[b].direction;
+        br->k = conn->maxwell[b].k;
+        br->c = conn->maxwell[b].c;
+        if (is_contact && br->direction == LHD_DOF_Z) br->contact = (int)contact;
+      } else {
+        size_t axis = b - conn->n_maxwell; /* 0: x, 1: y */
+        br->direction = (int)axis;
+        br->k = conn->rolling.carcass_k[axis];
+      }
+      if (conn->rigid_mask & (1u << br->direction) || !(br->k > 0.0)) {
+        lhd_set_why(why, why_size, "connection %s: series branch along %s needs k > 0 and a "
+                    "direction that is not rigid", conn->name, lhd_dof_name(br->direction));
+        return LHD_EINVAL;
+      }
+      const double *D = model->conn_map + i * 6 * n;
+      for (size_t j = 0; j < n; j++) model->series_map[m * n + j] = D[(size_t)br->direction + 6 * j];
+    }
+    if (is_contact) contact++;
+  }
+  return LHD_OK;
+}
+
+/* Rolling tyres' slip dampers C / v with C = coefficient * static load (N, compressive > 0). */
+static int rolling_tyre_slip(const lhd_vehicle *veh, lhd_model *model, char *why,
+                             size_t why_size) {
+  for (size_t m = 0; m < model->n_series; m++) {
+    lhd_model_series *br = &model->series[m];
+    const lhd_connection *conn = &veh->connections[br->connection];
+    if (!conn->rolling.enabled || br->direction > LHD_DOF_Y || br->c > 0.0) continue;
+    double fz = model->static_force[(size_t)br->connection * 6 + LHD_DOF_Z];
+    if (!(fz > 0.0)) {
+      lhd_set_why(why, why_size, "rolling tyre %s carries no static load (%.6g N) in load case "
+                  "%s: its slip stiffness would be zero", conn->name, fz,
+                  veh->load_cases[model->load_case].name);
+      return LHD_EINVAL;
+    }
+    br->c_speed = conn->rolling.slip_per_load[br->direction] * fz;
+  }
+  return LHD_OK;
+}
+
+/* Generalized force per N of each operating force: the point's motion rows along its axis. */
+static int operating_forces_assemble(const lhd_vehicle *veh, lhd_model *model) {
+  size_t n = model->n, nf = veh->n_operating_forces;
+  model->n_forces = nf;
+  model->Bf = calloc(n * (nf ? nf : 1), sizeof *model->Bf);
+  double *rows = malloc(3 * n * sizeof *rows);
+  int status = model->Bf && rows ? LHD_OK : LHD_ENOMEM;
+  for (size_t i = 0; i < nf && !status; i++) {
+    const lhd_operating_force *f = &veh->operating_forces[i];
+    status = lhd_model_point_map(model, f->body, f->point_m, rows);
+    for (size_t j = 0; j < n && !status; j++)
+      model->Bf[j + n * i] = rows[(size_t)f->direction + 3 * j];
+  }
+  free(rows);
+  return status;
+}
+
+/* Stiffness eigenvalues below this fraction of the largest count as zero: far below the softest
+ * real element of the bundled models (5e-6 of the largest) and far above rounding (1e-17; a
+ * Cholesky factorization alone would accept such a matrix). */
+#define STIFFNESS_RANK_TOL 1e-10
+
+/* Static deflection K q = F_g. K may be singular when series branches alone restrain some
+ * motions (a machine on rolling tyres: fore-aft, lateral, yaw): those motions are then dropped
+ * from the positions (pos_basis spans range K), provided the branches' springs restrain them
+ * and gravity does not act along them. */
+static int static_equilibrium(lhd_model *model, char *why, size_t why_size) {
+  size_t n = model->n;
+  double *V = malloc(n * n * sizeof *V), *w = malloc(n * sizeof *w);
+  double *locked = malloc(n * n * sizeof *locked), *wl = malloc(n * sizeof *wl);
+  int status = V && w && locked && wl ? LHD_OK : LHD_ENOMEM;
+  if (status) goto done;
+  memcpy(V, model->K, n * n * sizeof *V);
+  if (LAPACKE_dsyev(LAPACK_COL_MAJOR, 'V', 'U', (lapack_int)n, V, (lapack_int)n, w) != 0) {
+    status = LHD_ELAPACK;
+    goto done;
+  }
+  double tol = STIFFNESS_RANK_TOL * fabs(w[n - 1]), fnorm = 0.0;
+  size_t rank = 0;
+  for (size_t i = 0; i < n; i++) {
+    rank += w[i] > tol;
+    fnorm += model->gravity_force[i] * model->gravity_force[i];
+  }
+  fnorm = sqrt(fnorm);
+  if (rank == n) {
+    model->n_pos = n;
+    model->pos_basis = calloc(n * n, sizeof *model->pos_basis);
+    if (!model->pos_basis) {
+      status = LHD_ENOMEM;
+      goto done;
+    }
+    for (size_t i = 0; i < n; i++) model->pos_basis[i + n * i] = 1.0;
+    memcpy(locked, model->K, n * n * sizeof *locked);
+    memcpy(model->static_q, model->gravity_force, n * sizeof *model->static_q);
+    if (LAPACKE_dposv(LAPACK_COL_MAJOR, 'U', (lapack_int)n, 1, locked, (lapack_int)n,
+                      model->static_q, (lapack_int)n) != 0)
+      status = LHD_ELAPACK;
+    goto done;
+  }
+  /* the locked model (series dampers rigid) must restrain every motion */
+  memcpy(locked, model->K, n * n * sizeof *locked);
+  for (size_t m = 0; m < model->n_series; m++) {
+    const double *d = model->series_map + m * n;
+    for (size_t a = 0; a < n; a++)
+      for (size_t b = 0; b < n; b++) locked[a + n * b] += d[a] * model->series[m].k * d[b];
+  }
+  double *scratch = malloc(n * n * sizeof *scratch);
+  if (!scratch) {
+    status = LHD_ENOMEM;
+    goto done;
+  }
+  memcpy(scratch, locked, n * n * sizeof *scratch); /* dsyev destroys it; locked is for why */
+  int eig_ok = LAPACKE_dsyev(LAPACK_COL_MAJOR, 'N', 'U', (lapack_int)n, scratch, (lapack_int)n,
+                             wl) == 0;
+  free(scratch);
+  if (!eig_ok) {
+    status = LHD_ELAPACK;
+    goto done;
+  }
+  if (!(wl[0] > STIFFNESS_RANK_TOL * fabs(wl[n - 1]))) {
+    describe_soft_direction(model, locked, why, why_size);
+    status = LHD_ESINGULAR;
+    goto done;
+  }
+  model->n_pos = rank;
+  model->pos_basis = malloc(n * (rank ? rank : 1) * sizeof *model->pos_basis);
+  if (!model->pos_basis) {
+    status = LHD_ENOMEM;
+    goto done;
+  }
+  memset(model->static_q, 0, n * sizeof *model->static_q);
+  for (size_t i = 0, col = 0; i < n; i++) {
+    const double *v = V + n * i;
+    double proj = 0.0;
+    for (size_t j = 0; j < n; j++) proj += v[j] * model->gravity_force[j];
+    if (w[i] > tol) {
+      memcpy(model->pos_basis + n * col++, v, n * sizeof *v);
+      for (size_t j = 0; j < n; j++) model->static_q[j] += v[j] * proj / w[i];
+    } else if (fabs(proj) > 1e-9 * fnorm) {
+      size_t big = 0;
+      for (size_t j = 1; j < n; j++)
+        if (fabs(v[j]) > fabs(v[big])) big = j;
+      char label[2 * LHD_NAME_MAX];
+      lhd_model_dof_label(model, big, label, sizeof label);
+      lhd_set_why(why, why_size, "gravity acts along %s, which only series (relaxing) elements "
+                  "restrain: no static equilibrium", label);
+      status = LHD_ESINGULAR;
+      goto done;
+    }
+  }
+done:
+  free(V);
+  free(w);
+  free(locked);
+  free(wl);
+  return status;
 }
 
 int lhd_model_assemble(const lhd_vehicle *vehicle, size_t load_case, lhd_model *out, char *why,
@@ -381,14 +567,10 @@ int lhd_model_assemble(const lhd_vehicle *vehicle, size_t load_case, lhd_model *
     status = LHD_ENOTPD;
     goto fail;
   }
-  memcpy(chol, model.K, n * n * sizeof *chol);
-  memcpy(model.static_q, model.gravity_force, n * sizeof *model.static_q);
-  if (LAPACKE_dposv(LAPACK_COL_MAJOR, 'U', (lapack_int)n, 1, chol, (lapack_int)n,
-                    model.static_q, (lapack_int)n) != 0) {
-    describe_soft_direction(&model, why, why_size);
-    status = LHD_ESINGULAR;
-    goto fail;
-  }
+  status = series_assemble(vehicle, &model, why, why_size);
+  if (status) goto fail;
+  status = static_equilibrium(&model, why, why_size);
+  if (status) goto fail;
   for (size_t i = 0; i < nc; i++) {
     const double *D = model.conn_map + i * 6 * n;
     for (int d = 0; d < LHD_DOF_COUNT; d++) {
@@ -397,14 +579,26 @@ int lhd_model_assemble(const lhd_vehicle *vehicle, size_t load_case, lhd_model *
       model.static_force[i * 6 + (size_t)d] = model.conn_k[i * 6 + (size_t)d] * delta;
     }
   }
+  status = rolling_tyre_slip(vehicle, &model, why, why_size);
+  if (status) goto fail;
+  status = operating_forces_assemble(vehicle, &model);
+  if (status) goto fail;
   /* Rigid directions carry load too: their static force follows from the equilibrium of the
    * bodies they hold, which the reduced model does not resolve; report the spring forces only. */
 
   model.has_seat = vehicle->seat_body >= 0;
   if (model.has_seat) {
     model.seat_map = malloc(3 * n * sizeof *model.seat_map);
+    status = LHD_ENOMEM;
     if (!model.seat_map) goto fail;
     lhd_model_point_map(&model, vehicle->seat_body, vehicle->seat_point_m, model.seat_map);
+    /* the operator's ISO x and y: the vehicle's rotated by the seat's yaw */
+    double yaw = vehicle->seat_yaw_deg * LHD_PI / 180.0, cy = cos(yaw), sy = sin(yaw);
+    for (size_t j = 0; j < n && yaw != 0.0; j++) {
+      double *r = model.seat_map + 3 * j, x = r[0], y = r[1];
+      r[0] = cy * x + sy * y;
+      r[1] = -sy * x + cy * y;
+    }
   }
   status = LHD_OK;
 

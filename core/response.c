@@ -11,6 +11,8 @@
 #include "lhd_constants.h"
 #include "lhd_error.h"
 #include "lhd_modes.h"
+#include "lhd_operating_force.h"
+#include "lhd_state_space.h"
 #include "lhd_weighting.h"
 #include "response_transfer_impl.h"
 
@@ -97,6 +99,18 @@ static void component_psd(const lhd_road *road, const contact_set *cs, double v,
   psd[1] = 0.5 * G * (1.0 - gamma);
 }
 
+/* PSDs of every input at f: the road components, then each operating force (N^2/Hz). */
+static void input_psd(const lhd_vehicle *veh, const lhd_response_input *in, const contact_set *cs,
+                      size_t n_road, double f, double *psd) {
+  double road[2];
+  component_psd(in->road, cs, in->speed_m_s, f, road);
+  for (size_t k = 0; k < n_road; k++) psd[k] = road[k];
+  for (size_t i = 0; i < veh->n_operating_forces; i++) {
+    double scale = in->force_scale ? in->force_scale[i] : 1.0;
+    psd[n_road + i] = scale * scale * lhd_operating_force_psd(&veh->operating_forces[i], f);
+  }
+}
+
 /* ---------------------------------------------------------------- frequency domain */
 
 /* An axis weighting as its analog sections (whose product is exactly W(s), lhd_weighting.h), for
@@ -136,10 +150,10 @@ static double axis_weighting_power(const axis_weighting *aw, double f) {
  * half-power bandwidth within 10 bandwidths of every mode, and to 1/(16 tau) below 50 Hz where a
  * wheelbase delay tau makes the integrand ripple. All steps divide by `refine`. Returns the count;
  * *grid is allocated. */
-static int build_grid(const lhd_model *model, double max_delay_s, double refine, double **grid,
-                      size_t *count) {
+static int build_grid(const lhd_vehicle *veh, const lhd_model *model, double speed_m_s,
+                      double max_delay_s, double refine, double **grid, size_t *count) {
   lhd_modes modes;
-  int status = lhd_modes_compute(model, &modes, NULL, 0);
+  int status = lhd_modes_compute_at(model, speed_m_s, &modes, NULL, 0);
   if (status) return status;
   double r = log(10.0) / 200.0 / refine;
   size_t cap = 4096, n = 0;
@@ -165,9 +179,16 @@ static int build_grid(const lhd_model *model, double max_delay_s, double refine,
     double df = r * f;
     if (max_delay_s > 0.0 && f < FREQ_DELAY_RESOLVED_HZ)
       df = fmin(df, 1.0 / (16.0 * max_delay_s * refine));
-    for (size_t j = 0; j < modes.n; j++) {
-      double fj = modes.freq_hz[j], bw = fmax(modes.damping_ratio[j], 1e-4) * fj;
+    for (size_t j = 0; j < modes.n_poles; j++) {
+      if (modes.pole_im[j] == 0.0) continue;
+      double mag = hypot(modes.pole_re[j], modes.pole_im[j]);
+      double fj = mag / (2.0 * LHD_PI), bw = fmax(-modes.pole_re[j] / mag, 1e-4) * fj;
       if (fabs(f - fj) < 10.0 * bw) df = fmin(df, bw / (5.0 * refine));
+    }
+    for (size_t j = 0; j < model->n_forces; j++) { /* the operating forces' band-passes */
+      const lhd_operating_force *of = &veh->operating_forces[j];
+      double bw = of->damping_ratio * of->centre_hz;
+      if (fabs(f - of->centre_hz) < 10.0 * bw) df = fmin(df, bw / (5.0 * refine));
     }
     f = fmin(f + df, FREQ_HI_HZ);
   }
@@ -191,21 +212,24 @@ static int evaluate_frequency(const lhd_vehicle *veh, const lhd_model *model,
   for (size_t p = 0; p < cs.n; p++) max_delay = fmax(max_delay, cs.delay_s[p]);
   double *grid = NULL;
   size_t ng = 0;
-  status = build_grid(model, max_delay, in->grid_refine > 0 ? in->grid_refine : 1.0, &grid, &ng);
+  status = build_grid(veh, model, in->speed_m_s, max_delay,
+                      in->grid_refine > 0 ? in->grid_refine : 1.0, &grid, &ng);
   if (status) return status;
   size_t ny = 3 + n_out;
   response_transfer te;
-  status = response_transfer_init(&te, model, &cs, outs, n_out);
+  status = response_transfer_init(&te, model, in->speed_m_s, &cs, outs, n_out);
   double *pw = malloc(ny * te.n_comp * RESPONSE_TRANSFER_BLOCK * sizeof *pw);
   double *prev = calloc(ny, sizeof *prev), *cur = calloc(ny, sizeof *cur);
   double *sum = calloc(ny, sizeof *sum);
   if (!status && (!pw || !prev || !cur || !sum)) status = LHD_ENOMEM;
   size_t nk = te.n_comp;
+  double *psd = malloc(nk * sizeof *psd);
+  if (!status && !psd) status = LHD_ENOMEM;
   for (size_t k0 = 0, m = 0; k0 < ng && !status; k0 += m) {
     status = response_transfer_block(&te, grid + k0, ng - k0, pw, &m);
     for (size_t f = 0; f < m && !status; f++) {
-      double fr = grid[k0 + f], psd[2];
-      component_psd(in->road, &cs, in->speed_m_s, fr, psd);
+      double fr = grid[k0 + f];
+      input_psd(veh, in, &cs, te.n_road, fr, psd);
       for (size_t y = 0; y < ny; y++) {
         double c = 0.0;
         for (size_t k = 0; k < nk; k++) c += psd[k] * pw[(y * nk + k) * m + f];
@@ -230,6 +254,7 @@ static int evaluate_frequency(const lhd_vehicle *veh, const lhd_model *model,
     res->grid_points = ng;
   }
   response_transfer_free(&te);
+  free(psd);
   free(pw);
   free(prev);
   free(cur);
@@ -250,15 +275,16 @@ int lhd_response_psd(const lhd_vehicle *vehicle, const lhd_model *model,
   for (size_t a = 0; a < 3 && !status; a++) status = axis_weighting_init(wts[a], &aw[a]);
   if (status) return status;
   response_transfer te;
-  status = response_transfer_init(&te, model, &cs, NULL, 0);
+  status = response_transfer_init(&te, model, input->speed_m_s, &cs, NULL, 0);
   size_t nk = te.n_comp;
   double *pw = malloc(3 * nk * RESPONSE_TRANSFER_BLOCK * sizeof *pw);
-  if (!status && !pw) status = LHD_ENOMEM;
+  double *comp = malloc(nk * sizeof *comp);
+  if (!status && (!pw || !comp)) status = LHD_ENOMEM;
   for (size_t k0 = 0, m = 0; k0 < n_freq && !status; k0 += m) {
     status = response_transfer_block(&te, freq_hz + k0, n_freq - k0, pw, &m);
     for (size_t f = 0; f < m && !status; f++) {
-      double fr = freq_hz[k0 + f], comp[2];
-      component_psd(input->road, &cs, input->speed_m_s, fr, comp);
+      double fr = freq_hz[k0 + f];
+      input_psd(vehicle, input, &cs, te.n_road, fr, comp);
       for (size_t a = 0; a < 3; a++) {
         double s = 0.0;
         for (size_t k = 0; k < nk; k++) s += comp[k] * pw[(a * nk + k) * m + f];
@@ -269,6 +295,7 @@ int lhd_response_psd(const lhd_vehicle *vehicle, const lhd_model *model,
   }
   response_transfer_free(&te);
   free(pw);
+  free(comp);
   return status;
 }
 
@@ -457,26 +484,46 @@ done:
 /* The most states of a weighting filter: two per section. */
 #define FILTER_STATES_MAX (2 * LHD_WEIGHTING_MAX_SECTIONS)
 
-/* The diagonal blocks of the state matrix: vehicle (states [0, road.off)), G road groups, each
- * a copy of road at road.off + g road.n, and the three weighting filters after them. */
+/* An input block: states [off, off + n) driven by the noise only, driving the vehicle; its
+ * eigen-decomposition e (shared by the road groups, which are copies of one filter). */
 typedef struct {
-  eig_block veh, road, fil[3];
-  size_t G;
+  size_t off, n;
+  const eig_block *e;
+} input_block;
+
+/* Road groups (at most one per contact) plus operating-force filters. */
+#define INPUT_BLOCKS_MAX (64 + LHD_OPERATING_FORCES_MAX)
+
+/* The diagonal blocks of the state matrix: vehicle (states [0, off_in)), the input blocks (G
+ * road groups, each a copy of road, then one two-state filter per operating force) in
+ * [off_in, off_in + n_in_states), and the three weighting filters after them. */
+typedef struct {
+  eig_block veh, road, force[LHD_OPERATING_FORCES_MAX], fil[3];
+  size_t n_forces, n_in, off_in, n_in_states;
+  input_block in[INPUT_BLOCKS_MAX];
 } block_basis;
 
 static void block_basis_free(block_basis *bb) {
   eig_block_free(&bb->veh);
   eig_block_free(&bb->road);
+  for (size_t f = 0; f < bb->n_forces; f++) eig_block_free(&bb->force[f]);
   for (size_t a = 0; a < 3; a++) eig_block_free(&bb->fil[a]);
 }
 
 static int block_basis_compute(const double *A, size_t N, size_t off_road, size_t nr, size_t G,
-                               const size_t nf[3], block_basis *bb) {
+                               size_t nF, const size_t nf[3], block_basis *bb) {
   memset(bb, 0, sizeof *bb);
-  bb->G = G;
+  bb->n_forces = nF;
+  bb->off_in = off_road;
   int status = eig_block_compute(A, N, 0, off_road, &bb->veh);
   if (!status) status = eig_block_compute(A, N, off_road, G ? nr : 0, &bb->road);
-  size_t off = off_road + G * nr;
+  size_t off = off_road;
+  for (size_t g = 0; g < G; g++, off += nr) bb->in[bb->n_in++] = (input_block){off, nr, &bb->road};
+  for (size_t f = 0; f < nF && !status; f++, off += 2) {
+    status = eig_block_compute(A, N, off, 2, &bb->force[f]);
+    bb->in[bb->n_in++] = (input_block){off, 2, &bb->force[f]};
+  }
+  bb->n_in_states = off - off_road;
   for (size_t a = 0; a < 3 && !status; a++) {
     status = eig_block_compute(A, N, off, nf[a], &bb->fil[a]);
     off += nf[a];
@@ -487,15 +534,15 @@ static int block_basis_compute(const double *A, size_t N, size_t off_road, size_
 /* Eigenvalues lam and eigenvectors V (N x N, zeroed by the caller; not normalized) of the state
  * matrix A from its diagonal blocks. Column c of V belongs to the eigenvalue of state c's block.
  * A weighting filter is driven by one signal, its axis' seat acceleration acc[a + 3 s] over the
- * vehicle and road states s: its rows there are the rank one drive[F] acc_a^T (see
+ * vehicle and input states s: its rows there are the rank one drive[F] acc_a^T (see
  * append_weighting), so a driving eigenvector v (eigenvalue l) extends into it as
  * (acc_a^T v) (l I - A_FF)^-1 drive[F]. Errors: LHD_ENOMEM, LHD_ENUMERIC (a driven block's
  * eigenvalue equals a driving one). */
 static int assemble_eigenbasis(const double *A, size_t N, const block_basis *bb,
                                const double *acc, const double *drive, double complex *V,
                                double complex *lam) {
-  const eig_block *veh = &bb->veh, *road = &bb->road;
-  size_t nv = veh->n, nr = road->n, nR = bb->G * nr, off_fil = road->off + nR;
+  const eig_block *veh = &bb->veh;
+  size_t nv = veh->n, oR = bb->off_in, nR = bb->n_in_states, off_fil = oR + nR;
   const double complex one = 1.0, zero = 0.0;
   size_t nt = nv * nR > FILTER_STATES_MAX * off_fil ? nv * nR : FILTER_STATES_MAX * off_fil;
   double complex *R = malloc((nt + 1) * sizeof *R), *T = malloc((nt + 1) * sizeof *T);
@@ -508,18 +555,19 @@ static int assemble_eigenbasis(const double *A, size_t N, const block_basis *bb,
     lam[m] = veh->lam[m];
     memcpy(V + N * m, veh->W + nv * m, nv * sizeof *V);
   }
-  /* road eigenvectors, and the vehicle's response to them, (l I - A_vv)^-1 A_vr y, all at once
+  /* input eigenvectors, and the vehicle's response to them, (l I - A_vv)^-1 A_vi y, all at once
    * through the vehicle's eigenbasis */
-  for (size_t g = 0; g < bb->G; g++) {
-    size_t o = road->off + g * nr;
-    for (size_t m = 0; m < nr; m++) {
-      size_t c = g * nr + m;
-      lam[o + m] = road->lam[m];
-      memcpy(V + N * (o + m) + o, road->W + nr * m, nr * sizeof *V);
+  for (size_t b = 0; b < bb->n_in; b++) {
+    const input_block *ib = &bb->in[b];
+    size_t o = ib->off, nb = ib->n;
+    for (size_t m = 0; m < nb; m++) {
+      size_t c = o - oR + m;
+      lam[o + m] = ib->e->lam[m];
+      memcpy(V + N * (o + m) + o, ib->e->W + nb * m, nb * sizeof *V);
       for (size_t i = 0; i < nv; i++) {
-        double complex s = 0.0;
-        for (size_t j = 0; j < nr; j++) s += A[i + N * (o + j)] * road->W[j + nr * m];
-        R[i + nv * c] = s;
+        double complex sum = 0.0;
+        for (size_t j = 0; j < nb; j++) sum += A[i + N * (o + j)] * ib->e->W[j + nb * m];
+        R[i + nv * c] = sum;
       }
     }
   }
@@ -527,9 +575,9 @@ static int assemble_eigenbasis(const double *A, size_t N, const block_basis *bb,
     cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)nv, (int)nR, (int)nv, &one,
                 veh->Winv, (int)nv, R, (int)nv, &zero, T, (int)nv);
     for (size_t c = 0; c < nR; c++)
-      for (size_t i = 0; i < nv; i++) T[i + nv * c] /= lam[road->off + c] - veh->lam[i];
+      for (size_t i = 0; i < nv; i++) T[i + nv * c] /= lam[oR + c] - veh->lam[i];
     cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)nv, (int)nR, (int)nv, &one,
-                veh->W, (int)nv, T, (int)nv, &zero, V + N * road->off, (int)N);
+                veh->W, (int)nv, T, (int)nv, &zero, V + N * oR, (int)N);
   }
   /* the weighting filters: their own eigenvectors, and their response to the others,
    * W_F [(acc_a^T v_c) (W_F^-1 drive)_i / (l_c - mu_i)] for all driving columns c at once */
@@ -539,14 +587,14 @@ static int assemble_eigenbasis(const double *A, size_t N, const block_basis *bb,
     if (!nf) continue;
     double complex g[FILTER_STATES_MAX];
     for (size_t i = 0; i < nf; i++) {
-      double complex s = 0.0;
-      for (size_t j = 0; j < nf; j++) s += F->Winv[i + nf * j] * drive[F->off + j];
-      g[i] = s;
+      double complex sum = 0.0;
+      for (size_t j = 0; j < nf; j++) sum += F->Winv[i + nf * j] * drive[F->off + j];
+      g[i] = sum;
     }
     for (size_t c = 0; c < off_fil; c++) {
       const double complex *v = V + N * c;
       double complex u = 0.0;
-      for (size_t s = 0; s < off_fil; s++) u += acc[a + 3 * s] * v[s];
+      for (size_t st = 0; st < off_fil; st++) u += acc[a + 3 * st] * v[st];
       for (size_t i = 0; i < nf; i++) T[i + nf * c] = u * g[i] / (lam[c] - F->lam[i]);
     }
     cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)nf, (int)off_fil, (int)nf, &one,
@@ -563,16 +611,16 @@ static int assemble_eigenbasis(const double *A, size_t N, const block_basis *bb,
   return LHD_OK;
 }
 
-/* U = V^-1 for V from assemble_eigenbasis, block by block. With the blocks in the order road,
- * vehicle, filters, V = [Wr 0 0; Xvr Wv 0; Xfr Xfv Wf] (Wr, Wf block diagonal over the road
- * groups and the filters), so
+/* U = V^-1 for V from assemble_eigenbasis, block by block. With the blocks in the order inputs,
+ * vehicle, filters, V = [Wr 0 0; Xvr Wv 0; Xfr Xfv Wf] (Wr, Wf block diagonal over the input
+ * blocks and the filters), so
  *   U = [Wr^-1  0  0; Uvr  Wv^-1  0; -Wf^-1 (Xfr Wr^-1 + Xfv Uvr)  -Wf^-1 Xfv Wv^-1  Wf^-1],
  *   Uvr = -Wv^-1 Xvr Wr^-1.
  * U: N x N, zeroed by the caller. Errors: LHD_ENOMEM. */
 static int invert_eigenbasis(size_t N, const block_basis *bb, const double complex *V,
                              double complex *U) {
-  const eig_block *veh = &bb->veh, *road = &bb->road;
-  size_t nv = veh->n, nr = road->n, oR = road->off, nR = bb->G * nr, oF = oR + nR, nF = N - oF;
+  const eig_block *veh = &bb->veh;
+  size_t nv = veh->n, oR = bb->off_in, nR = bb->n_in_states, oF = oR + nR, nF = N - oF;
   const double complex one = 1.0, zero = 0.0, minus = -1.0;
   double complex *T = malloc((nv * nR + 1) * sizeof *T), *S = malloc((nF * nv + 1) * sizeof *S);
   double complex *Q = malloc((nF * nR + 1) * sizeof *Q);
@@ -584,20 +632,24 @@ static int invert_eigenbasis(size_t N, const block_basis *bb, const double compl
   }
   /* diagonal blocks */
   for (size_t j = 0; j < nv; j++) memcpy(U + N * j, veh->Winv + nv * j, nv * sizeof *U);
-  for (size_t g = 0; g < bb->G; g++)
-    for (size_t j = 0; j < nr; j++)
-      memcpy(U + oR + g * nr + N * (oR + g * nr + j), road->Winv + nr * j, nr * sizeof *U);
+  for (size_t b = 0; b < bb->n_in; b++) {
+    const input_block *ib = &bb->in[b];
+    for (size_t j = 0; j < ib->n; j++)
+      memcpy(U + ib->off + N * (ib->off + j), ib->e->Winv + ib->n * j, ib->n * sizeof *U);
+  }
   for (size_t a = 0; a < 3; a++) {
     const eig_block *F = &bb->fil[a];
     for (size_t j = 0; j < F->n; j++)
       memcpy(U + F->off + N * (F->off + j), F->Winv + F->n * j, F->n * sizeof *U);
   }
-  /* Uvr = -Wv^-1 (Xvr Wr^-1); T = Xvr Wr^-1, group by group */
+  /* Uvr = -Wv^-1 (Xvr Wr^-1); T = Xvr Wr^-1, input block by input block */
   if (nv && nR) {
-    for (size_t g = 0; g < bb->G; g++)
-      cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)nv, (int)nr, (int)nr, &one,
-                  V + N * (oR + g * nr), (int)N, road->Winv, (int)nr, &zero, T + nv * g * nr,
-                  (int)nv);
+    for (size_t b = 0; b < bb->n_in; b++) {
+      const input_block *ib = &bb->in[b];
+      cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)nv, (int)ib->n, (int)ib->n,
+                  &one, V + N * ib->off, (int)N, ib->e->Winv, (int)ib->n, &zero,
+                  T + nv * (ib->off - oR), (int)nv);
+    }
     cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)nv, (int)nR, (int)nv, &minus,
                 veh->Winv, (int)nv, T, (int)nv, &zero, U + N * oR, (int)N);
   }
@@ -607,10 +659,12 @@ static int invert_eigenbasis(size_t N, const block_basis *bb, const double compl
       cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)nF, (int)nv, (int)nv, &one,
                   V + oF, (int)N, veh->Winv, (int)nv, &zero, S, (int)nF);
     if (nR) {
-      for (size_t g = 0; g < bb->G; g++)
-        cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)nF, (int)nr, (int)nr, &one,
-                    V + oF + N * (oR + g * nr), (int)N, road->Winv, (int)nr, &zero,
-                    Q + nF * g * nr, (int)nF);
+      for (size_t b = 0; b < bb->n_in; b++) {
+        const input_block *ib = &bb->in[b];
+        cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)nF, (int)ib->n, (int)ib->n,
+                    &one, V + oF + N * ib->off, (int)N, ib->e->Winv, (int)ib->n, &zero,
+                    Q + nF * (ib->off - oR), (int)nF);
+      }
       if (nv)
         cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)nF, (int)nR, (int)nv, &one,
                     V + oF, (int)N, U + N * oR, (int)N, &one, Q, (int)nF);
@@ -677,24 +731,30 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
   lhd_road_filter rf;
   status = lhd_road_filter_build(in->road, in->speed_m_s, cs.two_tracks, &rf);
   if (status) return status;
-  size_t n = model->n, nr = rf.n, G = cs.n_groups, nc = cs.n;
+  lhd_state_space vs;
+  status = lhd_state_space_build(model, in->speed_m_s, &vs);
+  if (status) return status;
+  size_t n = model->n, nr = rf.n, G = cs.n_groups, nc = cs.n, nF = model->n_forces;
+  size_t ns = vs.n_state, ov = vs.n_pos;
   size_t nf[3], nfil = 0;
   const int *wts = axis_weightings(in);
   for (size_t a = 0; a < 3; a++) nfil += nf[a] = weighting_states(wts[a]);
-  size_t N = 2 * n + G * nr + nfil, nn = 2 * G, ny = 3 + n_out;
-  size_t off_road = 2 * n, off_fil = 2 * n + G * nr;
+  /* states: the model's, the road groups' filters, two per operating force's filter, the
+   * weighting filters */
+  size_t N = ns + G * nr + 2 * nF + nfil, nn = 2 * G + nF, ny = 3 + n_out;
+  size_t off_road = ns, off_force = ns + G * nr, off_fil = off_force + 2 * nF;
 
   state_space ss = {N, nn, calloc(N * N, sizeof(double)), calloc(N * nn, sizeof(double))};
-  double *Minv = malloc(n * n * sizeof *Minv), *chol = malloc(n * n * sizeof *chol);
   double *U = calloc(nc * N, sizeof *U), *Ud = calloc(nc * N, sizeof *Ud);
   double *Udn = calloc(nc * nn, sizeof *Udn);
-  double *Fq = calloc(n * N, sizeof *Fq), *Fn = calloc(n * nn, sizeof *Fn);
-  double *Cy = calloc(ny * N, sizeof *Cy);
+  double *Cy = calloc(ny * N, sizeof *Cy), *prow = malloc(N * sizeof *prow);
   signal acc = {calloc(N, sizeof(double)), calloc(nn, sizeof(double))};
   double complex *V = calloc(N * N, sizeof *V), *lam = malloc(N * sizeof *lam);
   double *acc_rows = malloc(3 * N * sizeof *acc_rows), *drive = calloc(N, sizeof *drive);
-  /* L, R of P~ = K o (L R^H): 2 columns per group and 4 per delayed pair of groups */
-  double complex *L = malloc(N * 2 * G * G * sizeof *L), *R = malloc(N * 2 * G * G * sizeof *R);
+  /* L, R of P~ = K o (L R^H): 2 columns per group and 4 per delayed pair of groups, plus one
+   * per force */
+  size_t ncol = 2 * G * G + nF;
+  double complex *L = malloc(N * ncol * sizeof *L), *R = malloc(N * ncol * sizeof *R);
   double *colnorm = malloc(N * sizeof *colnorm);
   double complex *Bz = malloc(N * nn * sizeof *Bz);
   double complex *Bt = malloc(N * nn * sizeof *Bt), *Ct = malloc(ny * N * sizeof *Ct);
@@ -702,20 +762,27 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
   double complex *Tm = malloc(ny * N * sizeof *Tm), *expd = malloc(N * sizeof *expd);
   double *absC = malloc(ny * N * sizeof *absC);
   double *absT = malloc(ny * N * sizeof *absT);
-  if (!ss.A || !ss.B || !Minv || !chol || !U || !Ud || !Udn || !Fq || !Fn || !Cy || !acc.row ||
-      !acc.noise || !V || !lam || !acc_rows || !drive || !L || !R || !colnorm || !Bz || !Bt ||
-      !Ct || !X || !Tm || !expd || !absC || !absT) {
+  double *var = malloc(ny * sizeof *var), *mag = malloc(ny * sizeof *mag);
+  if (!ss.A || !ss.B || !U || !Ud || !Udn || !Cy || !prow || !acc.row || !acc.noise || !V ||
+      !lam || !acc_rows || !drive || !L || !R || !colnorm || !Bz || !Bt || !Ct || !X || !Tm ||
+      !expd || !absC || !absT || !var || !mag) {
     status = LHD_ENOMEM;
     goto done;
   }
-  /* M^-1 */
-  memcpy(chol, model->M, n * n * sizeof *chol);
-  for (size_t i = 0; i < n * n; i++) Minv[i] = 0.0;
-  for (size_t i = 0; i < n; i++) Minv[i + n * i] = 1.0;
-  if (LAPACKE_dposv(LAPACK_COL_MAJOR, 'U', (lapack_int)n, (lapack_int)n, chol, (lapack_int)n,
-                    Minv, (lapack_int)n) != 0) {
-    status = LHD_ELAPACK;
-    goto done;
+  /* the model's state space */
+  for (size_t j = 0; j < ns; j++)
+    for (size_t i = 0; i < ns; i++) ss.A[i + N * j] = vs.A[i + ns * j];
+  /* operating forces: F = c x of a filter driven by its own unit white noise */
+  for (size_t f = 0; f < nF; f++) {
+    double Af[4], Bf[2], cf[2];
+    size_t o = off_force + 2 * f;
+    lhd_operating_force_filter(&veh->operating_forces[f], Af, Bf, cf);
+    double scale = in->force_scale ? in->force_scale[f] : 1.0;
+    for (size_t j = 0; j < 2; j++) {
+      for (size_t i = 0; i < 2; i++) ss.A[o + i + N * (o + j)] = Af[i + 2 * j];
+      ss.B[o + j + N * (2 * G + f)] = scale * Bf[j];
+      for (size_t i = 0; i < ns; i++) ss.A[i + N * (o + j)] += vs.B_force[i + ns * f] * cf[j];
+    }
   }
   /* road shaping filters, one copy per delay group; contact displacement/velocity rows */
   for (size_t g = 0; g < G; g++) {
@@ -737,58 +804,36 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
       for (size_t k = 0; k < 2; k++) Udn[p + nc * (2 * g + k)] += c * rf.B[i + nr * k];
     }
   }
-  /* generalized force F = -K q - C v + Bk u + Bc u' as rows over states (+ noise) */
-  for (size_t i = 0; i < n; i++) {
-    for (size_t j = 0; j < n; j++) {
-      Fq[i + n * j] = -model->K[i + n * j];
-      Fq[i + n * (n + j)] = -model->C[i + n * j];
+  /* the road drives the model through B_road u + B_rate u' */
+  for (size_t p = 0; p < nc; p++)
+    for (size_t i = 0; i < ns; i++) {
+      double br = vs.B_road[i + ns * p], bv = vs.B_rate[i + ns * p];
+      if (br == 0.0 && bv == 0.0) continue;
+      for (size_t st = off_road; st < off_force; st++)
+        ss.A[i + N * st] += br * U[p + nc * st] + bv * Ud[p + nc * st];
+      for (size_t k = 0; k < 2 * G; k++) ss.B[i + N * k] += bv * Udn[p + nc * k];
     }
-    for (size_t p = 0; p < nc; p++) {
-      double bk = model->Bk[i + n * p], bc = model->Bc[i + n * p];
-      for (size_t s = off_road; s < off_fil; s++)
-        Fq[i + n * s] += bk * U[p + nc * s] + bc * Ud[p + nc * s];
-      for (size_t k = 0; k < nn; k++) Fn[i + n * k] += bc * Udn[p + nc * k];
-    }
-  }
-  /* q' = v; v' = M^-1 F */
-  for (size_t i = 0; i < n; i++) ss.A[i + N * (n + i)] = 1.0;
-  for (size_t i = 0; i < n; i++) {
-    for (size_t s = 0; s < off_fil; s++) {
-      double sum = 0.0;
-      for (size_t j = 0; j < n; j++) sum += Minv[i + n * j] * Fq[j + n * s];
-      ss.A[n + i + N * s] = sum;
-    }
-    for (size_t k = 0; k < nn; k++) {
-      double sum = 0.0;
-      for (size_t j = 0; j < n; j++) sum += Minv[i + n * j] * Fn[j + n * k];
-      ss.B[n + i + N * k] = sum;
-    }
-  }
-  /* seat acceleration per axis -> weighting filter -> weighted output rows */
+  /* seat acceleration per axis (the velocity states' rows) -> weighting filter -> weighted
+   * output rows */
   size_t next = off_fil;
   for (size_t a = 0; a < 3; a++) {
-    for (size_t s = 0; s < N; s++) {
+    for (size_t st = 0; st < N; st++) {
       double sum = 0.0;
-      for (size_t j = 0; j < n; j++) sum += model->seat_map[a + 3 * j] * ss.A[n + j + N * s];
-      acc.row[s] = sum;
+      for (size_t j = 0; j < n; j++) sum += model->seat_map[a + 3 * j] * ss.A[ov + j + N * st];
+      acc.row[st] = sum;
     }
     for (size_t k = 0; k < nn; k++) {
       double sum = 0.0;
-      for (size_t j = 0; j < n; j++) sum += model->seat_map[a + 3 * j] * ss.B[n + j + N * k];
+      for (size_t j = 0; j < n; j++) sum += model->seat_map[a + 3 * j] * ss.B[ov + j + N * k];
       acc.noise[k] = sum;
     }
-    double *row = malloc(N * sizeof *row);
-    if (!row) {
-      status = LHD_ENOMEM;
-      goto done;
-    }
-    for (size_t s = 0; s < N; s++) acc_rows[a + 3 * s] = acc.row[s];
-    status = append_weighting(&ss, &next, wts[a], &acc, row, drive);
-    for (size_t s = 0; s < N; s++) Cy[a + ny * s] = row[s];
-    free(row);
+    for (size_t st = 0; st < N; st++) acc_rows[a + 3 * st] = acc.row[st];
+    status = append_weighting(&ss, &next, wts[a], &acc, prow, drive);
+    for (size_t st = 0; st < N; st++) Cy[a + ny * st] = prow[st];
     if (status) goto done;
   }
-  /* constraint output rows */
+  /* constraint output rows: deflections over the position states; a tyre load k_z (D_z q + u)
+   * plus the force of a series branch between the tyre and the road */
   for (size_t o = 0; o < n_out; o++) {
     const double *D = model->conn_map + (size_t)outs[o].connection * 6 * n;
     size_t d = (size_t)outs[o].direction, y = 3 + o;
@@ -797,14 +842,17 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
       size_t p = 0;
       while (model->contact_connection[p] != outs[o].connection) p++;
       scale = model->conn_k[(size_t)outs[o].connection * 6 + d];
-      for (size_t s = 0; s < N; s++) Cy[y + ny * s] += scale * U[p + nc * s];
+      for (size_t st = 0; st < N; st++) Cy[y + ny * st] += scale * U[p + nc * st];
+      for (size_t m = 0; m < model->n_series; m++)
+        if (model->series[m].contact == (int)p) Cy[y + ny * (ov + n + m)] += model->series[m].k;
     }
-    for (size_t j = 0; j < n; j++) Cy[y + ny * j] += scale * D[d + 6 * j];
+    lhd_state_space_position_row(model, &vs, D + d, 6, prow);
+    for (size_t st = 0; st < ns; st++) Cy[y + ny * st] += scale * prow[st];
   }
 
   /* eigenbasis of A and its inverse, block by block */
   block_basis bb;
-  status = block_basis_compute(ss.A, N, off_road, nr, G, nf, &bb);
+  status = block_basis_compute(ss.A, N, off_road, nr, G, nF, nf, &bb);
   if (!status) status = assemble_eigenbasis(ss.A, N, &bb, acc_rows, drive, V, lam);
   if (!status) status = invert_eigenbasis(N, &bb, V, X);
   block_basis_free(&bb);
@@ -848,6 +896,10 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
       memcpy(L + N * nl, Bt + N * (2 * g + k), N * sizeof *L);
       memcpy(R + N * nl, Bt + N * (2 * g + k), N * sizeof *R);
     }
+  for (size_t f = 0; f < nF; f++, nl++) { /* the forces' noises, independent of the road */
+    memcpy(L + N * nl, Bt + N * (2 * G + f), N * sizeof *L);
+    memcpy(R + N * nl, Bt + N * (2 * G + f), N * sizeof *R);
+  }
   for (size_t g = 0; g < G; g++)
     for (size_t h = 0; h < G; h++) {
       double delta = cs.group_delay_s[h] - cs.group_delay_s[g];
@@ -874,7 +926,6 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
     }
   /* variances Re(c~ P~ c~^H), and the same with magnitudes |c~| |P~| |c~|^T: the scale of the
    * rounding error against which a variance must not be negative */
-  double var[3 + 3 * 64 + 1], mag[3 + 3 * 64 + 1];
   cblas_zhemm(CblasColMajor, CblasRight, CblasLower, (int)ny, (int)N, &one, P, (int)N, Ct,
               (int)ny, &zero, Tm, (int)ny);
   for (size_t i = 0; i < ny * N; i++) absC[i] = cmag(Ct[i]);
@@ -898,16 +949,14 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
     res->grid_points = 0;
   }
 done:
+  lhd_state_space_free(&vs);
   free(ss.A);
   free(ss.B);
-  free(Minv);
-  free(chol);
   free(U);
   free(Ud);
   free(Udn);
-  free(Fq);
-  free(Fn);
   free(Cy);
+  free(prow);
   free(acc.row);
   free(acc.noise);
   free(V);
@@ -925,6 +974,8 @@ done:
   free(expd);
   free(absC);
   free(absT);
+  free(var);
+  free(mag);
   return status;
 }
 
@@ -935,7 +986,6 @@ int lhd_response_evaluate(const lhd_vehicle *vehicle, const lhd_model *model,
   if (!vehicle || !model || !input || !input->road || !result || !model->has_seat ||
       !(input->speed_m_s > 0.0) || (n_outputs && !outputs))
     return LHD_EINVAL;
-  if (n_outputs > 3 * 64) return LHD_EINVAL;
   if (method == LHD_RESPONSE_FREQUENCY)
     return evaluate_frequency(vehicle, model, outputs, n_outputs, input, result);
   int status = evaluate_covariance(vehicle, model, outputs, n_outputs, input, result);

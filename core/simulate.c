@@ -1,5 +1,6 @@
 #include "lhd_simulate.h"
 
+#include <complex.h>
 #include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>
 #include <lapacke.h>
@@ -15,6 +16,7 @@
 
 #include "lhd_constants.h"
 #include "lhd_error.h"
+#include "lhd_operating_force.h"
 #include "lhd_weighting.h"
 #include "message_impl.h"
 
@@ -37,6 +39,7 @@ typedef struct {
 typedef struct {
   size_t first, count; /* its channels */
   size_t z;            /* the vertical channel, NO_CHANNEL if the contact has no kz/cz */
+  int vertical;        /* it has a vertical channel or a vertical series branch */
   int lifted;
 } tyre;
 
@@ -53,8 +56,29 @@ typedef struct {
   double fc, vs;
 } friction;
 
+/* A series branch: its state s (the spring's deflection) follows s' = d . q' (+ u'[contact]) -
+ * relax s and its force k s on body a adds -g k s to q''. */
+typedef struct {
+  double *d, *g;  /* [n] each: the deflection row and M^-1 d^T */
+  int contact;    /* road contact whose displacement enters the deflection, or -1 */
+  size_t tyre;    /* road contact whose lift-off releases the branch, NO_CHANNEL if none */
+  double k;       /* spring, N/m or N m/rad */
+  double relax;   /* k / (c + c_speed / v), 1/s */
+} branch;
+
+/* One synthesized operating force: one period of F and dF/dt tabulated at t = j h. */
+typedef struct {
+  double *grid;   /* [2 points]: F, dF/dt per point */
+  size_t points;  /* a power of two */
+  double h;       /* spacing, s */
+  size_t lines;
+  double ms;      /* mean square over one period, N^2 */
+  double target;  /* the force's rms_N times the config's scale, N */
+  double scale;   /* the config's multiplier of the vehicle's r.m.s. */
+} opforce;
+
 struct lhd_simulate {
-  size_t n, N;              /* DOFs, states 2n */
+  size_t n, N;              /* DOFs, states 2n + ns */
   size_t np;                /* road contacts */
   double gravity;
   lhd_simulate_config cfg;  /* copy (arrays below replace its pointers) */
@@ -71,10 +95,19 @@ struct lhd_simulate {
   size_t n_stops;
   friction *fric;
   size_t n_fric;
+  branch *br;               /* [ns] series branches, states 2n .. */
+  size_t ns;
+  opforce *op;              /* [nf] operating forces (synthesized only when forces_on) */
+  size_t nf;
+  int forces_on;
+  double force_period;      /* T, s */
+  double force_f_max;       /* Hz */
+  double *ABf;              /* [n x nf] M^-1 Bf */
   size_t n_roots;
   /* scratch */
   double *u, *ud;           /* [np] */
   double *acc;              /* [n] */
+  double *force;            /* [nf] operating forces at the current time */
   double *travel, *stop_force, *tyre_load; /* output rows */
   double *jbase;            /* [N x N] constant part of the Jacobian */
   int road_status;          /* nonzero: the road callback asked to stop */
@@ -117,6 +150,17 @@ static double dot(const double *a, const double *b, size_t n) {
   return s;
 }
 
+/* The warm-up fade-in (raised cosine from t = -W to 0) and its rate: 1 and 0 from t = 0 on. */
+static void fade_in(double W, double t, double *w, double *wd) {
+  *w = 1.0;
+  *wd = 0.0;
+  if (W > 0.0 && t < 0.0) {
+    double x = fmax(0.0, (t + W) / W);
+    *w = 0.5 * (1.0 - cos(LHD_PI * x));
+    *wd = x > 0.0 ? 0.5 * LHD_PI / W * sin(LHD_PI * x) : 0.0;
+  }
+}
+
 /* Road input with the warm-up fade-in. Returns 0 or the callback's nonzero value. */
 static int road_inputs(lhd_simulate *s, double t) {
   if (!s->cfg.road || s->np == 0) {
@@ -125,17 +169,34 @@ static int road_inputs(lhd_simulate *s, double t) {
   }
   int rc = s->cfg.road(t, s->u, s->ud, s->cfg.road_user);
   if (rc) return rc;
-  double W = s->cfg.warmup_s;
-  if (W > 0.0 && t < 0.0) {
-    double x = fmax(0.0, (t + W) / W);
-    double w = 0.5 * (1.0 - cos(LHD_PI * x));
-    double wd = x > 0.0 ? 0.5 * LHD_PI / W * sin(LHD_PI * x) : 0.0;
+  if (t < 0.0) {
+    double w, wd;
+    fade_in(s->cfg.warmup_s, t, &w, &wd);
     for (size_t p = 0; p < s->np; p++) {
       s->ud[p] = w * s->ud[p] + wd * s->u[p];
       s->u[p] *= w;
     }
   }
   return 0;
+}
+
+/* Operating forces at time t into s->force (periodic tables, faded in like the road). */
+static void force_inputs(lhd_simulate *s, double t) {
+  if (!s->forces_on) return;
+  double w, wd, T = s->force_period;
+  fade_in(s->cfg.warmup_s, t, &w, &wd);
+  double tt = fmod(t, T);
+  if (tt < 0.0) tt += T;
+  for (size_t i = 0; i < s->nf; i++) {
+    const opforce *o = &s->op[i];
+    double x = tt / o->h, fl = floor(x), tau = x - fl;
+    size_t j0 = (size_t)fl % o->points, j1 = j0 + 1 == o->points ? 0 : j0 + 1;
+    const double *g0 = o->grid + 2 * j0, *g1 = o->grid + 2 * j1;
+    double t2 = tau * tau, t3 = t2 * tau;
+    double f = (2 * t3 - 3 * t2 + 1) * g0[0] + (t3 - 2 * t2 + tau) * o->h * g0[1] +
+               (-2 * t3 + 3 * t2) * g1[0] + (t3 - t2) * o->h * g1[1];
+    s->force[i] = w * f;
+  }
 }
 
 static double ch_delta(const lhd_simulate *s, const channel *c, const double *q) {
@@ -146,11 +207,25 @@ static double ch_rate(const lhd_simulate *s, const channel *c, const double *v) 
   return dot(c->d, v, s->n) + (c->contact >= 0 ? s->ud[c->contact] : 0.0);
 }
 
-/* Vertical tyre force (static + linear) of contact p: the unilateral contact's argument. */
-static double tyre_force(const lhd_simulate *s, const tyre *ty, const double *q, const double *v) {
-  if (ty->z == NO_CHANNEL) return INFINITY;
-  const channel *c = &s->ch[ty->z];
-  return c->fs + c->k * ch_delta(s, c, q) + c->c * ch_rate(s, c, v);
+/* A series branch released by its tyre's lift-off carries no force. */
+static int released(const lhd_simulate *s, const branch *b) {
+  return b->tyre != NO_CHANNEL && s->tyres[b->tyre].lifted;
+}
+
+/* Vertical tyre force of contact p (static + linear + its vertical series springs) at the state
+ * y = [q, q', s]: the unilateral contact's argument. */
+static double tyre_force(const lhd_simulate *s, size_t p, const double *y) {
+  const tyre *ty = &s->tyres[p];
+  if (!ty->vertical) return INFINITY;
+  const double *q = y, *v = y + s->n, *sv = y + 2 * s->n;
+  double f = 0.0;
+  if (ty->z != NO_CHANNEL) {
+    const channel *c = &s->ch[ty->z];
+    f = c->fs + c->k * ch_delta(s, c, q) + c->c * ch_rate(s, c, v);
+  }
+  for (size_t m = 0; m < s->ns; m++)
+    if (s->br[m].contact == (int)p) f += s->br[m].k * sv[m];
+  return f;
 }
 
 /* Penetration and force magnitude of one stop side. */
@@ -162,10 +237,11 @@ static void stop_side(const lhd_simulate *s, const stop *st, int side, double de
   (void)s;
 }
 
-/* q'' at (t, q, v) with the frozen modes; road inputs must be current. Also fills the stop
- * forces and tyre loads of the output row. */
-static void accel(lhd_simulate *s, double t, const double *q, const double *v, double *a) {
+/* q'' at (t, y = [q, q', s]) with the frozen modes; road inputs must be current. Also fills the
+ * operating forces, stop forces and tyre loads of the output row. */
+static void accel(lhd_simulate *s, double t, const double *y, double *a) {
   size_t n = s->n;
+  const double *q = y, *v = y + n, *sv = y + 2 * n;
   for (size_t i = 0; i < n; i++) a[i] = 0.0;
   for (size_t j = 0; j < n; j++) {
     const double *kj = s->AK + n * j, *cj = s->AC + n * j;
@@ -182,10 +258,22 @@ static void accel(lhd_simulate *s, double t, const double *q, const double *v, d
     if (f != 0.0)
       for (size_t i = 0; i < n; i++) a[i] += s->bvec[i] * f;
   }
+  force_inputs(s, t);
+  for (size_t k = 0; s->forces_on && k < s->nf; k++) {
+    const double *b = s->ABf + n * k;
+    double f = s->force[k];
+    for (size_t i = 0; i < n; i++) a[i] += b[i] * f;
+  }
+  for (size_t m = 0; m < s->ns; m++) {
+    const branch *b = &s->br[m];
+    if (released(s, b)) continue;
+    double f = b->k * sv[m];
+    for (size_t i = 0; i < n; i++) a[i] -= b->g[i] * f;
+  }
   for (size_t p = 0; p < s->np; p++) {
     const tyre *ty = &s->tyres[p];
-    double fz = tyre_force(s, ty, q, v);
-    s->tyre_load[p] = ty->lifted || ty->z == NO_CHANNEL ? 0.0 : fz;
+    double fz = tyre_force(s, p, y);
+    s->tyre_load[p] = ty->lifted || !ty->vertical ? 0.0 : fz;
     if (!ty->lifted) continue;
     /* lifted: remove the whole linear contact force, static part included */
     for (size_t k = 0; k < ty->count; k++) {
@@ -226,15 +314,24 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
     s->road_status = rc;
     return -1;
   }
-  accel(s, t, q, v, dv);
+  accel(s, t, q, dv);
   for (size_t i = 0; i < s->n; i++) {
     dq[i] = v[i];
     if (!isfinite(dv[i])) return 1; /* recoverable: CVODE retries with a smaller step */
   }
+  /* series deflections follow their equation even while released (see the header) */
+  const double *sv = q + 2 * s->n;
+  double *ds = dq + 2 * s->n;
+  for (size_t m = 0; m < s->ns; m++) {
+    const branch *b = &s->br[m];
+    ds[m] = dot(b->d, v, s->n) + (b->contact >= 0 ? s->ud[b->contact] : 0.0) - b->relax * sv[m];
+  }
   return 0;
 }
 
-/* J = [0 I; Jq Jv], base -M^-1 K, -M^-1 C, plus the active element terms (rank one each). */
+/* J = [0 I 0; Jq Jv Js; 0 D -R], base -M^-1 K, -M^-1 C, plus the active element terms (rank
+ * one each); Js = -M^-1 d_m^T k_m for the branches that carry force, D the branch rows, R the
+ * relaxation rates. */
 static int jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user,
                     N_Vector t1, N_Vector t2, N_Vector t3) {
   (void)fy;
@@ -247,6 +344,12 @@ static int jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *u
   memcpy(A, s->jbase, N * N * sizeof *A);
   const double *q = N_VGetArrayPointer(y), *v = q + n;
   if (road_inputs(s, t)) return -1;
+  for (size_t m = 0; m < s->ns; m++) {
+    const branch *b = &s->br[m];
+    if (released(s, b)) continue;
+    double *col = A + N * (2 * n + m) + n;
+    for (size_t i = 0; i < n; i++) col[i] = -b->k * b->g[i];
+  }
   /* rank-one update: rows n.. of column j (q_j) += gq d_j; of column n + j (v_j) += gv d_j */
 #define RANK1(G, D, KQ, KV)                                          \
   for (size_t j = 0; j < n; j++) {                                   \
@@ -294,7 +397,7 @@ static int roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user) {
   size_t r = 0;
   if (s->cfg.tyre_lift_off)
     for (size_t p = 0; p < s->np; p++) {
-      double f = tyre_force(s, &s->tyres[p], q, v);
+      double f = tyre_force(s, p, q);
       g[r++] = isfinite(f) ? f : 1.0;
     }
   for (size_t e = 0; e < s->n_stops; e++) {
@@ -319,6 +422,140 @@ static void error_handler(int code, const char *module, const char *function, ch
   snprintf(s->cvode_msg, sizeof s->cvode_msg, "%s: %s", function, msg);
 }
 
+/* ---------------------------------------------------------------- operating forces */
+
+/* PCG32 (O'Neill 2014, XSH-RR): a 64-bit LCG with a permuted 32-bit output; `inc` (odd)
+ * selects the stream, so every force draws its own sequence from one seed. */
+typedef struct {
+  uint64_t state, inc;
+} pcg32;
+
+static uint32_t pcg32_next(pcg32 *r) {
+  uint64_t old = r->state;
+  r->state = old * 6364136223846793005ull + r->inc;
+  uint32_t xs = (uint32_t)(((old >> 18) ^ old) >> 27), rot = (uint32_t)(old >> 59);
+  return (xs >> rot) | (xs << ((32u - rot) & 31u));
+}
+
+static void pcg32_seed(pcg32 *r, uint64_t seed, uint64_t stream) {
+  r->state = 0;
+  r->inc = (stream << 1) | 1u;
+  pcg32_next(r);
+  r->state += seed;
+  pcg32_next(r);
+}
+
+/* Uniform in (0, 1) from 53 random bits, never 0 or 1. */
+static double pcg32_uniform(pcg32 *r) {
+  uint64_t hi = pcg32_next(r) >> 5, lo = pcg32_next(r) >> 6;
+  return ((double)((hi << 26) | lo) + 0.5) / 9007199254740992.0;
+}
+
+/* z_j = sum_k Z_k exp(+2 pi i j k / N) (an inverse DFT without 1/N) for N a power of two, by the
+ * Stockham autosort scheme: each pass halves the transform length and doubles the stride,
+ * ping-ponging between x and y, so no bit reversal is needed. w[m] = exp(2 pi i m / N),
+ * m < N / 2. Returns the buffer that holds the result. */
+static double complex *dft_plus(double complex *x, double complex *y, size_t N,
+                                const double complex *w) {
+  for (size_t len = N, stride = 1; len > 1; len /= 2, stride *= 2) {
+    size_t half = len / 2;
+    for (size_t p = 0; p < half; p++) {
+      double complex wp = w[p * stride];
+      for (size_t q = 0; q < stride; q++) {
+        double complex a = x[q + stride * p], b = x[q + stride * (p + half)];
+        y[q + stride * 2 * p] = a + b;
+        y[q + stride * (2 * p + 1)] = (a - b) * wp;
+      }
+    }
+    double complex *t = x;
+    x = y;
+    y = t;
+  }
+  return x;
+}
+
+/* Tabulate operating force `index` (lines f_k = k / T, k = 1 .. lines, uniform phases) with its
+ * slope: c_k = sqrt(G(f_k) / (2 T)) e^{i phi_k} so that F = 2 Re sum c_k e^{i w_k t} has the
+ * line variance G(f_k) / T; F' = 2 Re sum i w_k c_k e^{...}. Packing Z_k = c_k + i (i w_k c_k)
+ * and Z_{N-k} = conj(c_k) + i conj(i w_k c_k), one transform gives Re z = F and Im z = F'.
+ * x, y: [N] scratch; w: [N / 2] twiddles. */
+static void force_synthesize(const lhd_operating_force *f, double T, size_t lines, uint64_t seed,
+                             size_t index, opforce *o, double complex *x, double complex *y,
+                             const double complex *w) {
+  size_t N = o->points;
+  pcg32 rng;
+  pcg32_seed(&rng, seed ^ 0x6C68646F70742D66ull, (uint64_t)index + 1u); /* "lhdopt-f" */
+  for (size_t j = 0; j < N; j++) x[j] = 0.0;
+  o->ms = 0.0;
+  o->lines = lines;
+  for (size_t k = 1; k <= lines; k++) {
+    double fk = (double)k / T, G = lhd_operating_force_psd(f, fk);
+    double phi = 2.0 * LHD_PI * pcg32_uniform(&rng), wk = 2.0 * LHD_PI * fk;
+    double complex c = sqrt(G / (2.0 * T)) * cexp(I * phi);
+    x[k] = c * (1.0 - wk);
+    x[N - k] = conj(c) * (1.0 + wk);
+    o->ms += G / T;
+  }
+  const double complex *z = dft_plus(x, y, N, w);
+  for (size_t j = 0; j < N; j++) {
+    o->grid[2 * j] = creal(z[j]);
+    o->grid[2 * j + 1] = cimag(z[j]);
+  }
+}
+
+/* Synthesize every operating force for a run whose output spans T = samples / rate. */
+static int forces_create(lhd_simulate *s, const lhd_vehicle *veh, double T, char *why,
+                         size_t why_size) {
+  size_t lines = (size_t)floor(s->force_f_max * T * (1.0 + 1e-12));
+  double want = fmax(16.0, 8.0 * (double)lines);
+  if (!(want <= (double)LHD_SIMULATE_FORCE_MAX_POINTS)) {
+    lhd_set_why(why, why_size, "operating forces: %zu lines need more than %u table points "
+                "(shorten the run or lower the force band)", lines, LHD_SIMULATE_FORCE_MAX_POINTS);
+    return LHD_ERANGE;
+  }
+  size_t N = 16;
+  while ((double)N < want) N <<= 1;
+  s->force_period = T;
+  double complex *x = malloc(N * sizeof *x), *y = malloc(N * sizeof *y);
+  double complex *w = malloc(N / 2 * sizeof *w);
+  int status = x && y && w ? LHD_OK : LHD_ENOMEM;
+  for (size_t m = 0; !status && m < N / 2; m++)
+    w[m] = cexp(I * (2.0 * LHD_PI * (double)m / (double)N));
+  for (size_t i = 0; !status && i < s->nf; i++) {
+    opforce *o = &s->op[i];
+    o->points = N;
+    o->h = T / (double)N;
+    o->grid = malloc(2 * N * sizeof *o->grid);
+    if (!o->grid) {
+      status = LHD_ENOMEM;
+      break;
+    }
+    force_synthesize(&veh->operating_forces[i], T, lines, s->cfg.force_seed, i, o, x, y, w);
+    for (size_t j = 0; j < 2 * N; j++) o->grid[j] *= o->scale;
+    o->ms *= o->scale * o->scale;
+  }
+  free(x);
+  free(y);
+  free(w);
+  return status;
+}
+
+int lhd_simulate_get_force_info(const lhd_simulate *s, size_t force,
+                                lhd_simulate_force_info *out) {
+  if (!s || !out || force >= s->nf) return LHD_EINVAL;
+  memset(out, 0, sizeof *out);
+  out->target_rms_N = s->op[force].target;
+  if (!s->forces_on) return LHD_OK;
+  const opforce *o = &s->op[force];
+  out->lines = o->lines;
+  out->period_s = s->force_period;
+  out->f_min_hz = o->lines ? 1.0 / s->force_period : 0.0;
+  out->f_max_hz = (double)o->lines / s->force_period;
+  out->points = o->points;
+  out->rms_N = sqrt(o->ms);
+  return LHD_OK;
+}
+
 /* ---------------------------------------------------------------- create / destroy */
 
 void lhd_simulate_destroy(lhd_simulate *s) {
@@ -335,6 +572,14 @@ void lhd_simulate_destroy(lhd_simulate *s) {
   free(s->tyres);
   free(s->stops);
   free(s->fric);
+  if (s->br)
+    for (size_t m = 0; m < s->ns; m++) free(s->br[m].d);
+  free(s->br);
+  if (s->op)
+    for (size_t i = 0; i < s->nf; i++) free(s->op[i].grid);
+  free(s->op);
+  free(s->ABf);
+  free(s->force);
   free(s->u);
   free(s->ud);
   free(s->acc);
@@ -427,6 +672,56 @@ static int validate(const lhd_vehicle *veh, const lhd_model *m, const lhd_simula
       return LHD_EINVAL;
     }
   }
+  if (!(c->speed_m_s >= 0.0) || !isfinite(c->speed_m_s)) {
+    lhd_set_why(why, why_size, "speed %g m/s: must be finite and >= 0", c->speed_m_s);
+    return LHD_EINVAL;
+  }
+  for (size_t k = 0; k < m->n_series; k++) {
+    const lhd_model_series *br = &m->series[k];
+    const char *name = br->connection >= 0 && (size_t)br->connection < veh->n_connections
+                           ? veh->connections[br->connection].name
+                           : "?";
+    if (br->c_speed > 0.0 && !(c->speed_m_s > 0.0)) {
+      lhd_set_why(why, why_size, "series branch %s %s: its slip damper c_speed / v needs the "
+                  "speed (config speed_m_s > 0)", name, lhd_dof_name(br->direction));
+      return LHD_EINVAL;
+    }
+    double cm = br->c + (br->c_speed > 0.0 ? br->c_speed / c->speed_m_s : 0.0);
+    if (!(br->k > 0.0) || !(cm > 0.0) || !isfinite(br->k + cm) || br->c < 0.0 ||
+        br->c_speed < 0.0) {
+      lhd_set_why(why, why_size, "series branch %s %s: needs k > 0 and a damper c + c_speed / v "
+                  "> 0 (k %g, c %g, c_speed %g)", name, lhd_dof_name(br->direction), br->k,
+                  br->c, br->c_speed);
+      return LHD_EINVAL;
+    }
+  }
+  if (c->operating_forces) {
+    double fmax = c->force_f_max_hz > 0.0 ? c->force_f_max_hz : LHD_SIMULATE_FORCE_F_MAX_DEFAULT;
+    if (!(c->force_f_max_hz >= 0.0) || !isfinite(c->force_f_max_hz) || !(fmax < 0.5 * rate)) {
+      lhd_set_why(why, why_size, "operating forces: the band's top %g Hz must be below half the "
+                  "output rate (%g Hz)", fmax, 0.5 * rate);
+      return LHD_EINVAL;
+    }
+    if (m->n_forces != veh->n_operating_forces || (m->n_forces && !m->Bf)) {
+      lhd_set_why(why, why_size, "operating forces: the model has %zu, the vehicle %zu",
+                  m->n_forces, veh->n_operating_forces);
+      return LHD_EINVAL;
+    }
+    for (size_t k = 0; k < veh->n_operating_forces; k++) {
+      const lhd_operating_force *f = &veh->operating_forces[k];
+      if (!(f->rms_N >= 0.0) || !(f->centre_hz > 0.0) || !(f->damping_ratio > 0.0) ||
+          !isfinite(f->rms_N + f->centre_hz + f->damping_ratio)) {
+        lhd_set_why(why, why_size, "operating force %s: needs rms >= 0, centre frequency and "
+                    "damping ratio > 0", f->name);
+        return LHD_EINVAL;
+      }
+      if (c->force_scale && !(c->force_scale[k] >= 0.0 && isfinite(c->force_scale[k]))) {
+        lhd_set_why(why, why_size, "operating force %s: its scale must be finite and >= 0 "
+                    "(found %g)", f->name, c->force_scale[k]);
+        return LHD_EINVAL;
+      }
+    }
+  }
   const lhd_simulate_bucket *b = c->bucket;
   if (b && b->passes > 0) {
     if (b->body < 0 || (size_t)b->body >= veh->n_bodies) {
@@ -464,10 +759,15 @@ int lhd_simulate_create(const lhd_vehicle *veh, const lhd_model *m,
     }
   lhd_simulate *s = calloc(1, sizeof *s);
   if (!s) return LHD_ENOMEM;
-  size_t n = m->n, np = m->n_contacts;
+  size_t n = m->n, np = m->n_contacts, ns = m->n_series, nf = m->n_forces;
   s->n = n;
-  s->N = 2 * n;
+  s->N = 2 * n + ns;
   s->np = np;
+  s->ns = ns;
+  s->nf = nf;
+  s->forces_on = cfg->operating_forces && nf > 0;
+  s->force_f_max = cfg->force_f_max_hz > 0.0 ? cfg->force_f_max_hz
+                                             : LHD_SIMULATE_FORCE_F_MAX_DEFAULT;
   s->gravity = veh->gravity_m_per_s2;
   s->cfg = *cfg;
   s->cfg.rate_hz = rate;
@@ -499,12 +799,36 @@ int lhd_simulate_create(const lhd_vehicle *veh, const lhd_model *m,
   s->travel = calloc(cfg->n_end_stops ? cfg->n_end_stops : 1, sizeof *s->travel);
   s->stop_force = calloc(cfg->n_end_stops ? cfg->n_end_stops : 1, sizeof *s->stop_force);
   s->tyre_load = calloc(np ? np : 1, sizeof *s->tyre_load);
-  s->jbase = calloc(4 * n * n, sizeof *s->jbase);
+  s->jbase = calloc(s->N * s->N, sizeof *s->jbase);
+  s->br = calloc(ns ? ns : 1, sizeof *s->br);
+  s->op = calloc(nf ? nf : 1, sizeof *s->op);
+  s->ABf = calloc(n * (nf ? nf : 1), sizeof *s->ABf);
+  s->force = calloc(nf ? nf : 1, sizeof *s->force);
   double *chol = malloc(n * n * sizeof *chol);
   if (!s->AK || !s->AC || !s->ABk || !s->ABc || !s->seat || !s->bvec || !s->ch || !s->tyres ||
       !s->stops || !s->fric || !s->u || !s->ud || !s->acc || !s->travel || !s->stop_force ||
-      !s->tyre_load || !s->jbase || !chol)
+      !s->tyre_load || !s->jbase || !s->br || !s->op || !s->ABf || !s->force || !chol)
     goto fail;
+  /* series branches: rows, the road contact whose lift-off releases them, relaxation rates */
+  for (size_t k = 0; k < ns; k++) {
+    const lhd_model_series *in = &m->series[k];
+    branch *b = &s->br[k];
+    b->d = malloc(2 * n * sizeof(double));
+    if (!b->d) goto fail;
+    b->g = b->d + n;
+    memcpy(b->d, m->series_map + k * n, n * sizeof(double));
+    memcpy(b->g, b->d, n * sizeof(double));
+    b->contact = in->contact;
+    int p = contact_of(m, (size_t)in->connection);
+    b->tyre = p >= 0 ? (size_t)p : NO_CHANNEL;
+    b->k = in->k;
+    b->relax = in->k / (in->c + (in->c_speed > 0.0 ? in->c_speed / cfg->speed_m_s : 0.0));
+  }
+  for (size_t k = 0; k < nf; k++) {
+    s->op[k].scale = cfg->force_scale ? cfg->force_scale[k] : 1.0;
+    s->op[k].target = veh->operating_forces[k].rms_N * s->op[k].scale;
+  }
+  if (nf) memcpy(s->ABf, m->Bf, n * nf * sizeof *s->ABf);
   s->ch_cap = nch_max;
   for (size_t i = 0; i < nch_max; i++) {
     s->ch[i].d = malloc(2 * n * sizeof(double));
@@ -523,6 +847,9 @@ int lhd_simulate_create(const lhd_vehicle *veh, const lhd_model *m,
       if (d == LHD_DOF_Z) ty->z = c;
     }
     ty->count = s->n_ch - ty->first;
+    ty->vertical = ty->z != NO_CHANNEL;
+    for (size_t k = 0; k < ns; k++)
+      if (s->br[k].contact == (int)p) ty->vertical = 1;
   }
   for (size_t e = 0; e < cfg->n_end_stops; e++) {
     const lhd_simulate_end_stop *in = &cfg->end_stops[e];
@@ -572,13 +899,16 @@ int lhd_simulate_create(const lhd_vehicle *veh, const lhd_model *m,
       LAPACKE_dpotrs(LAPACK_COL_MAJOR, 'U', ln, ln, chol, ln, s->AC, ln) ||
       (np && LAPACKE_dpotrs(LAPACK_COL_MAJOR, 'U', ln, (lapack_int)np, chol, ln, s->ABk, ln)) ||
       (np && LAPACKE_dpotrs(LAPACK_COL_MAJOR, 'U', ln, (lapack_int)np, chol, ln, s->ABc, ln)) ||
-      LAPACKE_dpotrs(LAPACK_COL_MAJOR, 'U', ln, 1, chol, ln, s->bvec, ln)) {
+      LAPACKE_dpotrs(LAPACK_COL_MAJOR, 'U', ln, 1, chol, ln, s->bvec, ln) ||
+      (nf && LAPACKE_dpotrs(LAPACK_COL_MAJOR, 'U', ln, (lapack_int)nf, chol, ln, s->ABf, ln))) {
     lhd_set_why(why, why_size, "mass matrix factorisation failed");
     goto fail;
   }
   for (size_t i = 0; i < s->n_ch; i++)
     if (LAPACKE_dpotrs(LAPACK_COL_MAJOR, 'U', ln, 1, chol, ln, s->ch[i].g, ln)) goto fail;
-  /* constant Jacobian part */
+  for (size_t k = 0; k < ns; k++)
+    if (LAPACKE_dpotrs(LAPACK_COL_MAJOR, 'U', ln, 1, chol, ln, s->br[k].g, ln)) goto fail;
+  /* constant Jacobian part: the branches' force columns depend on lift-off (jacobian()) */
   size_t N = s->N;
   for (size_t j = 0; j < n; j++) {
     s->jbase[j + N * (n + j)] = 1.0;
@@ -586,6 +916,16 @@ int lhd_simulate_create(const lhd_vehicle *veh, const lhd_model *m,
       s->jbase[n + i + N * j] = -s->AK[i + n * j];
       s->jbase[n + i + N * (n + j)] = -s->AC[i + n * j];
     }
+  }
+  for (size_t k = 0; k < ns; k++) {
+    size_t row = 2 * n + k;
+    for (size_t j = 0; j < n; j++) s->jbase[row + N * (n + j)] = s->br[k].d[j];
+    s->jbase[row + N * row] = -s->br[k].relax;
+  }
+  if (s->forces_on) {
+    size_t samples = (size_t)floor(cfg->duration_s * rate + 1e-9);
+    if ((status = forces_create(s, veh, (double)samples / rate, why, why_size)) != LHD_OK)
+      goto fail;
   }
   status = LHD_ENOMEM;
   if (SUNContext_Create(NULL, &s->ctx)) goto fail;
@@ -641,7 +981,7 @@ static void update_modes(lhd_simulate *s, double t, const double *y, const int *
   if (s->cfg.tyre_lift_off)
     for (size_t p = 0; p < s->np; p++, r++) {
       tyre *ty = &s->tyres[p];
-      double f = tyre_force(s, ty, q, v);
+      double f = tyre_force(s, p, y);
       int lifted = found && found[r] ? found[r] < 0 : f < 0.0;
       if (lifted && !ty->lifted && t >= 0.0) res->lift_offs++;
       ty->lifted = lifted;
@@ -695,7 +1035,7 @@ static int emit(lhd_simulate *s, run_state *r, double t, const double *y,
     s->road_status = 1;
     return LHD_EINTERRUPTED;
   }
-  accel(s, t, q, v, s->acc);
+  accel(s, t, y, s->acc);
   lhd_simulate_sample smp;
   memset(&smp, 0, sizeof smp);
   smp.t_s = t;
@@ -719,6 +1059,8 @@ static int emit(lhd_simulate *s, run_state *r, double t, const double *y,
   smp.travel_m = s->travel;
   smp.stop_force_N = s->stop_force;
   smp.tyre_load_N = s->tyre_load;
+  smp.series_deflection_m = y + 2 * s->n;
+  smp.operating_force_N = s->force;
   smp.bucket_force_N = s->has_bucket ? lhd_simulate_bucket_force(&s->bucket, s->gravity, t) : 0.0;
   for (size_t e = 0; e < s->n_stops; e++) {
     res->max_stop_force_N = fmax(res->max_stop_force_N, fabs(s->stop_force[e]));
@@ -791,6 +1133,7 @@ int lhd_simulate_run(lhd_simulate *s, lhd_simulate_result *res) {
     y[i] = s->cfg.q0 ? s->cfg.q0[i] : 0.0;
     y[n + i] = s->cfg.qdot0 ? s->cfg.qdot0[i] : 0.0;
   }
+  for (size_t m = 0; m < s->ns; m++) y[2 * n + m] = 0.0; /* relaxed: no static load */
   update_modes(s, t0, y, NULL, res);
   N_Vector atol = N_VClone(r.y);
   if (!atol) goto done;
@@ -799,6 +1142,7 @@ int lhd_simulate_run(lhd_simulate *s, lhd_simulate_result *res) {
     av[i] = s->cfg.atol;
     av[n + i] = 10.0 * s->cfg.atol;
   }
+  for (size_t m = 0; m < s->ns; m++) av[2 * n + m] = s->cfg.atol;
   int flag = CVodeInit(r.cvode, rhs, t0, r.y);
   if (!flag) flag = CVodeSetUserData(r.cvode, s);
   if (!flag) flag = CVodeSetErrHandlerFn(r.cvode, error_handler, s);
@@ -807,7 +1151,10 @@ int lhd_simulate_run(lhd_simulate *s, lhd_simulate_result *res) {
   if (!flag) flag = CVodeSetLinearSolver(r.cvode, r.LS, r.J);
   if (!flag) flag = CVodeSetJacFn(r.cvode, jacobian);
   if (!flag) flag = CVodeSetMaxNumSteps(r.cvode, s->cfg.max_steps);
-  if (!flag && s->cfg.max_step_s > 0.0) flag = CVodeSetMaxStep(r.cvode, s->cfg.max_step_s);
+  /* with operating forces the step resolves their shortest period */
+  double hmax = s->cfg.max_step_s;
+  if (s->forces_on) hmax = hmax > 0.0 ? fmin(hmax, 1.0 / s->force_f_max) : 1.0 / s->force_f_max;
+  if (!flag && hmax > 0.0) flag = CVodeSetMaxStep(r.cvode, hmax);
   if (!flag && s->n_roots) flag = CVodeRootInit(r.cvode, (int)s->n_roots, roots);
   if (flag) {
     status = fail_cvode(s, res, flag, t0);

@@ -33,6 +33,7 @@ void lhd_vehicle_free(lhd_vehicle *vehicle) {
   free(vehicle->bodies);
   free(vehicle->connections);
   free(vehicle->load_cases);
+  free(vehicle->operating_forces);
   memset(vehicle, 0, sizeof *vehicle);
 }
 
@@ -50,10 +51,13 @@ int lhd_vehicle_copy(const lhd_vehicle *src, lhd_vehicle *out) {
   copy.bodies = array_copy(src->bodies, src->n_bodies, sizeof *src->bodies);
   copy.connections = array_copy(src->connections, src->n_connections, sizeof *src->connections);
   copy.load_cases = array_copy(src->load_cases, src->n_load_cases, sizeof *src->load_cases);
+  copy.operating_forces = array_copy(src->operating_forces, src->n_operating_forces,
+                                     sizeof *src->operating_forces);
   copy.provenance = src->n_provenance ? calloc(src->n_provenance, sizeof *copy.provenance) : NULL;
   int failed = (src->description && !copy.description) || (src->n_bodies && !copy.bodies) ||
                (src->n_connections && !copy.connections) ||
                (src->n_load_cases && !copy.load_cases) ||
+               (src->n_operating_forces && !copy.operating_forces) ||
                (src->n_provenance && !copy.provenance);
   for (size_t i = 0; !failed && i < src->n_provenance; i++) {
     copy.provenance[i].key = string_copy(src->provenance[i].key);
@@ -81,12 +85,33 @@ int lhd_vehicle_load_case_index(const lhd_vehicle *vehicle, const char *name) {
   return -1;
 }
 
-/* Field of a connection parameter: "kz" -> &k[LHD_DOF_Z]; NULL when unknown. */
-static double *connection_field(lhd_connection *conn, const char *field) {
-  if ((field[0] != 'k' && field[0] != 'c') || !field[1]) return NULL;
+/* Index of the DOF named `s` ("x" .. "rz"), or -1. */
+static int dof_index(const char *s) {
   for (int d = 0; d < LHD_DOF_COUNT; d++)
-    if (!strcmp(field + 1, dof_names[d])) return field[0] == 'k' ? &conn->k[d] : &conn->c[d];
-  return NULL;
+    if (!strcmp(s, dof_names[d])) return d;
+  return -1;
+}
+
+/* Field of a connection parameter: "kz" -> &k[LHD_DOF_Z], "series_cx" -> the c of its x series
+ * branch, "carcass_ky" -> the rolling tyre's lateral carcass; NULL when unknown or absent. */
+static double *connection_field(lhd_connection *conn, const char *field) {
+  if (!strncmp(field, "series_", 7) && (field[7] == 'k' || field[7] == 'c')) {
+    int d = dof_index(field + 8);
+    for (size_t b = 0; d >= 0 && b < conn->n_maxwell; b++)
+      if (conn->maxwell[b].direction == d)
+        return field[7] == 'k' ? &conn->maxwell[b].k : &conn->maxwell[b].c;
+    return NULL;
+  }
+  if (conn->rolling.enabled) {
+    if (!strcmp(field, "carcass_kx")) return &conn->rolling.carcass_k[0];
+    if (!strcmp(field, "carcass_ky")) return &conn->rolling.carcass_k[1];
+    if (!strcmp(field, "c_kappa_per_load")) return &conn->rolling.slip_per_load[0];
+    if (!strcmp(field, "c_alpha_per_load")) return &conn->rolling.slip_per_load[1];
+  }
+  if ((field[0] != 'k' && field[0] != 'c') || !field[1]) return NULL;
+  int d = dof_index(field + 1);
+  if (d < 0) return NULL;
+  return field[0] == 'k' ? &conn->k[d] : &conn->c[d];
 }
 
 /* Finds the storage locations named by `name`: stores the first in *first (if first is not NULL)
@@ -106,6 +131,15 @@ static size_t param_locate(lhd_vehicle *vehicle, const char *name, double **firs
     if (!matches && first) *first = loc;
     if (assign) *loc = value;
     matches++;
+  }
+  if (!strcmp(field, "rms_force")) {
+    for (size_t i = 0; i < vehicle->n_operating_forces; i++) {
+      lhd_operating_force *f = &vehicle->operating_forces[i];
+      if (strlen(f->name) != prefix_len || strncmp(f->name, name, prefix_len)) continue;
+      if (!matches && first) *first = &f->rms_N;
+      if (assign) f->rms_N = value;
+      matches++;
+    }
   }
   if (!strcmp(field, "mass")) {
     for (size_t i = 0; i < vehicle->n_bodies; i++) {
@@ -132,8 +166,12 @@ int lhd_vehicle_param_set(lhd_vehicle *vehicle, const char *name, double value) 
   if (!vehicle || !name) return LHD_EINVAL;
   if (!param_locate(vehicle, name, NULL, 0.0, 0)) return LHD_ENOTFOUND;
   const char *dot = strrchr(name, '.');
-  int is_mass = !strcmp(dot + 1, "mass");
-  if (!isfinite(value) || value < 0.0 || (is_mass && value == 0.0)) return LHD_EINVAL;
+  /* a mass, a series branch and a rolling tyre's values must stay positive (zero would make a
+   * DOF without inertia or an infinitely fast relaxation); spring rates and forces may be 0 */
+  const char *field = dot + 1;
+  int positive = !strcmp(field, "mass") || !strncmp(field, "series_", 7) ||
+                 !strncmp(field, "carcass_", 8) || strstr(field, "_per_load") != NULL;
+  if (!isfinite(value) || value < 0.0 || (positive && value == 0.0)) return LHD_EINVAL;
   param_locate(vehicle, name, NULL, value, 1);
   return LHD_OK;
 }
@@ -147,9 +185,9 @@ int lhd_vehicle_param_release(lhd_vehicle *vehicle, const char *name) {
   for (size_t i = 0; i < vehicle->n_connections; i++) {
     lhd_connection *conn = &vehicle->connections[i];
     if (strlen(conn->param) != prefix_len || strncmp(conn->param, name, prefix_len)) continue;
-    double *field = connection_field(conn, dot + 1);
-    if (!field) continue;
-    int d = (int)(field - (dot[1] == 'k' ? conn->k : conn->c));
+    /* only a plain direction (kz, crx, ...) can be rigid */
+    int d = (dot[1] == 'k' || dot[1] == 'c') ? dof_index(dot + 2) : -1;
+    if (d < 0 || !connection_field(conn, dot + 1)) continue;
     if (conn->rigid_mask & (1u << d)) {
       conn->rigid_mask &= ~(1u << d);
       released++;

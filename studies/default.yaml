@@ -4,6 +4,10 @@
 # main drive, C for a production drive, D for the muck pile at the draw point) are assumptions,
 # as are the speeds (within the machine's gear speeds, reference/r1700g.csv) and the hours
 # (about 7 h of tramming and loading in a shift). Replace them with your mine's measurements.
+# The machine's operating forces (traction and lateral wheel-force fluctuation, calibrated on
+# measured LHDs over whole cycles) act in every scenario; a scenario may scale any of them with
+# operating_forces: {NAME: multiplier} (e.g. {bucket: 1} at the draw point once the vehicle
+# file gives the bucket's digging force an intensity; it is 0 there).
 name: default
 description: R1700G-class LHD, one shift of load-haul-dump cycles
 vehicle: vehicles/r1700g.yaml
@@ -35,6 +39,8 @@ constraints:
   - {name: seat_travel, type: travel, connection: seat, direction: z, sigma: 3, fraction_of_stroke: 0.5}
   - {name: cab_mount_travel, type: travel, connection: cab_mount, direction: z, sigma: 3, limit: 0.012,
      source: "assumed +-12 mm working travel of an elastomeric cab mount"}
+  - {name: seat_fore_aft_travel, type: travel, connection: seat, direction: x, sigma: 3, limit: 0.025,
+     source: "assumed +-25 mm travel of a seat fore-aft isolator"}
   - {name: seat_out_of_4_8_hz, type: frequency_band, body: seat, direction: z, lower_hz: 4, upper_hz: 8}
 # Not constrained here: tyre lift-off (type tyre_lift_off). On the draw-point road the loaded
 # machine's rear tyres already exceed 3 sigma of their static load, and neither the seat nor the

@@ -86,10 +86,32 @@ static int parse_road(yaml_reader *r, const yaml_cursor *c, const lhd_road *defa
   return status;
 }
 
+/* A scenario's `operating_forces: {NAME: multiplier, ...}`: each named operating force of the
+ * vehicle has its r.m.s. scaled in this scenario (e.g. 0 to switch bucket forces off while
+ * hauling); unnamed forces keep 1. */
+static int parse_force_scales(yaml_reader *r, const yaml_cursor *c, const lhd_vehicle *veh,
+                              double *scale) {
+  for (size_t i = 0; i < LHD_OPERATING_FORCES_MAX; i++) scale[i] = 1.0;
+  yaml_cursor map;
+  int status = yaml_child(r, c, "operating_forces", false, &map);
+  if (status || !map.node) return status;
+  for (size_t i = 0; i < veh->n_operating_forces && !status; i++) {
+    yaml_cursor v;
+    status = yaml_child(r, &map, veh->operating_forces[i].name, false, &v);
+    if (!status && v.node) status = yaml_nonnegative(r, &v, &scale[i]);
+  }
+  if (status) return status;
+  /* every key must name one of the vehicle's forces */
+  const char *names[LHD_OPERATING_FORCES_MAX + 1];
+  for (size_t i = 0; i < veh->n_operating_forces; i++) names[i] = veh->operating_forces[i].name;
+  names[veh->n_operating_forces] = NULL;
+  return yaml_expect_mapping(r, &map, names);
+}
+
 static int parse_scenario(yaml_reader *r, const yaml_cursor *c, const lhd_vehicle *veh,
                           const lhd_road *defaults, lhd_scenario *sc, char label[32]) {
-  static const char *const keys[] = {"name", "load_case", "road", "speed_kmh", "hours", "source",
-                                     NULL};
+  static const char *const keys[] = {"name", "load_case", "road", "speed_kmh", "hours",
+                                     "operating_forces", "source", NULL};
   yaml_cursor v;
   char lc[LHD_NAME_MAX];
   int status = yaml_expect_mapping(r, c, keys);
@@ -111,6 +133,7 @@ static int parse_scenario(yaml_reader *r, const yaml_cursor *c, const lhd_vehicl
   if (!status) status = yaml_child(r, c, "hours", true, &v);
   if (!status) status = yaml_positive(r, &v, &sc->hours);
   if (!status && sc->hours > 24.0) status = yaml_error(r, &v, "more than 24 hours a day");
+  if (!status) status = parse_force_scales(r, c, veh, sc->force_scale);
   return status;
 }
 

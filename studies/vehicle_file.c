@@ -134,12 +134,98 @@ static int parse_end(yaml_reader *r, const yaml_cursor *c, const lhd_vehicle *v,
   return LHD_OK;
 }
 
+/* One series spring-damper of a connection: {direction, k, c, source}; the direction defaults
+ * to the connection's scalar `axis` (axis_dof, -1 when there is none). */
+static int parse_maxwell(yaml_reader *r, const yaml_cursor *c, int axis_dof,
+                         const lhd_connection *conn, lhd_maxwell *branch) {
+  static const char *const keys[] = {"direction", "k", "c", "source", NULL};
+  yaml_cursor v;
+  int status = yaml_expect_mapping(r, c, keys);
+  if (!status) status = yaml_child(r, c, "direction", false, &v);
+  if (status) return status;
+  int d = axis_dof;
+  yaml_cursor at = *c; /* where direction problems are reported */
+  if (v.node) {
+    char name[8];
+    at = v;
+    status = yaml_string(r, &v, name, sizeof name);
+    if (status) return status;
+    if ((d = parse_dof_name(name)) < 0)
+      return yaml_error(r, &v, "unknown direction '%s' (expected x, y, z, rx, ry or rz)", name);
+  } else if (d < 0) {
+    return yaml_error(r, c, "missing key 'direction' (the connection has no 'axis' to default "
+                            "to)");
+  }
+  for (size_t b = 0; b < conn->n_maxwell; b++)
+    if (conn->maxwell[b].direction == d)
+      return yaml_error(r, &at, "a second maxwell branch in direction %s (at most one per "
+                                "direction)", lhd_dof_name(d));
+  if (conn->rigid_mask & (1u << d))
+    return yaml_error(r, &at, "direction %s is rigid and cannot have a maxwell branch",
+                      lhd_dof_name(d));
+  branch->direction = d;
+  status = yaml_child(r, c, "k", true, &v);
+  if (!status) status = yaml_positive(r, &v, &branch->k);
+  if (!status) status = yaml_child(r, c, "c", true, &v);
+  if (!status) status = yaml_positive(r, &v, &branch->c);
+  if (!status) status = parse_source_note(r, c);
+  return status;
+}
+
+/* Connection key `maxwell`: a list of series spring-dampers in distinct directions. */
+static int parse_maxwell_list(yaml_reader *r, const yaml_cursor *list, int axis_dof,
+                              lhd_connection *conn) {
+  size_t n;
+  int status = yaml_expect_sequence(r, list, &n);
+  if (status) return status;
+  if (n == 0) return yaml_error(r, list, "'maxwell' is empty");
+  if (n > LHD_MAXWELL_MAX)
+    return yaml_error(r, list, "%zu maxwell branches, at most %d (one per direction)", n,
+                      LHD_MAXWELL_MAX);
+  for (size_t i = 0; i < n && !status; i++) {
+    yaml_cursor item;
+    lhd_maxwell branch;
+    status = yaml_item(r, list, i, &item);
+    if (!status) status = parse_maxwell(r, &item, axis_dof, conn, &branch);
+    if (!status) conn->maxwell[conn->n_maxwell++] = branch;
+  }
+  return status;
+}
+
+/* Connection key `rolling` (road contacts): {kx, ky, c_kappa, c_alpha, source}, the carcass
+ * springs and the slip stiffnesses per unit static load that replace the x and y springs. */
+static int parse_rolling(yaml_reader *r, const yaml_cursor *c, lhd_connection *conn) {
+  static const char *const keys[] = {"kx", "ky", "c_kappa", "c_alpha", "source", NULL};
+  if (conn->body_b != LHD_ROAD)
+    return yaml_error(r, c, "'rolling' applies to road contacts only (b: road)");
+  lhd_rolling_tyre t = {.enabled = 1};
+  double *dst[4] = {&t.carcass_k[0], &t.carcass_k[1], &t.slip_per_load[0], &t.slip_per_load[1]};
+  yaml_cursor v;
+  int status = yaml_expect_mapping(r, c, keys);
+  for (int i = 0; i < 4 && !status; i++) {
+    status = yaml_child(r, c, keys[i], true, &v);
+    if (!status) status = yaml_positive(r, &v, dst[i]);
+  }
+  for (int d = LHD_DOF_X; d <= LHD_DOF_Y && !status; d++) {
+    if (conn->k[d] != 0.0 || conn->c[d] != 0.0)
+      status = yaml_error(r, c, "a rolling tyre replaces the %s spring-damper: remove k%s and "
+                                "c%s", lhd_dof_name(d), lhd_dof_name(d), lhd_dof_name(d));
+    for (size_t b = 0; b < conn->n_maxwell && !status; b++)
+      if (conn->maxwell[b].direction == d)
+        status = yaml_error(r, c, "a rolling tyre replaces the %s spring-damper: remove the "
+                                  "maxwell branch in %s", lhd_dof_name(d), lhd_dof_name(d));
+  }
+  if (!status) status = parse_source_note(r, c);
+  if (!status) conn->rolling = t;
+  return status;
+}
+
 static int parse_connection(yaml_reader *r, const yaml_cursor *c, const lhd_vehicle *veh,
                             lhd_connection *conn) {
   static const char *const keys[] = {
       "name", "param", "a", "b", "point", "point_a", "point_b", "kx", "ky", "kz", "krx",
       "kry", "krz", "cx", "cy", "cz", "crx", "cry", "crz", "axis", "k", "c", "rigid",
-      "track", "stroke", "source", NULL};
+      "maxwell", "rolling", "track", "stroke", "source", NULL};
   yaml_cursor v;
   int status = yaml_expect_mapping(r, c, keys);
   if (!status) status = yaml_child(r, c, "name", true, &v);
@@ -182,6 +268,7 @@ static int parse_connection(yaml_reader *r, const yaml_cursor *c, const lhd_vehi
   }
   /* Scalar form: axis + k + c along one translational axis. */
   yaml_cursor axis;
+  int axis_dof = -1;
   if (!status) status = yaml_child(r, c, "axis", false, &axis);
   yaml_cursor ks, cs;
   if (!status) status = yaml_child(r, c, "k", false, &ks);
@@ -198,6 +285,7 @@ static int parse_connection(yaml_reader *r, const yaml_cursor *c, const lhd_vehi
       status = yaml_error(r, &axis, "axis %s: stiffness or damping given twice", name);
     if (!status && ks.node) status = yaml_nonnegative(r, &ks, &conn->k[d]);
     if (!status && cs.node) status = yaml_nonnegative(r, &cs, &conn->c[d]);
+    if (!status) axis_dof = d;
   }
   yaml_cursor rigid;
   if (!status) status = yaml_child(r, c, "rigid", false, &rigid);
@@ -208,11 +296,19 @@ static int parse_connection(yaml_reader *r, const yaml_cursor *c, const lhd_vehi
     if ((conn->rigid_mask & (1u << d)) && (conn->k[d] != 0.0 || conn->c[d] != 0.0))
       status = yaml_error(r, &rigid, "direction %s is both rigid and a spring-damper",
                           lhd_dof_name(d));
+  yaml_cursor list;
+  if (!status) status = yaml_child(r, c, "maxwell", false, &list);
+  if (!status && list.node) status = parse_maxwell_list(r, &list, axis_dof, conn);
+  yaml_cursor rolling;
+  if (!status) status = yaml_child(r, c, "rolling", false, &rolling);
+  if (!status && rolling.node) status = parse_rolling(r, &rolling, conn);
   if (status) return status;
-  if (!conn->rigid_mask) {
+  if (!conn->rigid_mask && !conn->n_maxwell && !conn->rolling.enabled) {
     bool any = false;
     for (int d = 0; d < LHD_DOF_COUNT; d++) any |= conn->k[d] > 0.0 || conn->c[d] > 0.0;
-    if (!any) return yaml_error(r, c, "connection has no stiffness, damping or rigid direction");
+    if (!any)
+      return yaml_error(r, c, "connection has no stiffness, damping, series branch or rigid "
+                              "direction");
   }
 
   yaml_cursor track;
@@ -267,7 +363,7 @@ static int parse_load_case(yaml_reader *r, const yaml_cursor *c, const lhd_vehic
 }
 
 static int parse_seat(yaml_reader *r, const yaml_cursor *c, lhd_vehicle *veh) {
-  static const char *const keys[] = {"body", "point", "source", NULL};
+  static const char *const keys[] = {"body", "point", "yaw_deg", "source", NULL};
   yaml_cursor v;
   char body[LHD_NAME_MAX];
   int status = yaml_expect_mapping(r, c, keys);
@@ -277,6 +373,46 @@ static int parse_seat(yaml_reader *r, const yaml_cursor *c, lhd_vehicle *veh) {
     status = yaml_error(r, &v, "seat on unknown body '%s'", body);
   if (!status) status = yaml_child(r, c, "point", true, &v);
   if (!status) status = yaml_vector3(r, &v, veh->seat_point_m);
+  if (!status) status = yaml_opt_number(r, c, "yaw_deg", &veh->seat_yaw_deg);
+  if (!status) status = parse_source_note(r, c);
+  return status;
+}
+
+/* An operating force: {name, body, point, direction (x|y|z), rms, centre_hz, damping_ratio,
+ * source}. */
+static int parse_operating_force(yaml_reader *r, const yaml_cursor *c, const lhd_vehicle *veh,
+                                 lhd_operating_force *f) {
+  static const char *const keys[] = {"name", "body", "point", "direction", "rms",
+                                     "centre_hz", "damping_ratio", "source", NULL};
+  yaml_cursor v;
+  char text[LHD_NAME_MAX];
+  f->damping_ratio = 0.5;
+  int status = yaml_expect_mapping(r, c, keys);
+  if (!status) status = yaml_child(r, c, "name", true, &v);
+  if (!status) status = yaml_string(r, &v, f->name, sizeof f->name);
+  if (!status) status = yaml_child(r, c, "body", true, &v);
+  if (!status) status = yaml_string(r, &v, text, sizeof text);
+  if (!status && (f->body = lhd_vehicle_body_index(veh, text)) < 0) {
+    if (!strcmp(text, "ground") || !strcmp(text, "road"))
+      status = yaml_error(r, &v, "an operating force acts on a body, not on '%s'", text);
+    else
+      status = yaml_error(r, &v, "operating force on unknown body '%s'", text);
+  }
+  if (!status) status = yaml_child(r, c, "point", true, &v);
+  if (!status) status = yaml_vector3(r, &v, f->point_m);
+  if (!status) status = yaml_child(r, c, "direction", true, &v);
+  if (!status) status = yaml_string(r, &v, text, sizeof text);
+  if (!status) {
+    f->direction = parse_dof_name(text);
+    if (f->direction < 0 || f->direction > LHD_DOF_Z)
+      status = yaml_error(r, &v, "direction must be x, y or z, found '%s'", text);
+  }
+  if (!status) status = yaml_child(r, c, "rms", true, &v);
+  if (!status) status = yaml_nonnegative(r, &v, &f->rms_N);
+  if (!status) status = yaml_child(r, c, "centre_hz", true, &v);
+  if (!status) status = yaml_positive(r, &v, &f->centre_hz);
+  if (!status) status = yaml_child(r, c, "damping_ratio", false, &v);
+  if (!status && v.node) status = yaml_positive(r, &v, &f->damping_ratio);
   if (!status) status = parse_source_note(r, c);
   return status;
 }
@@ -295,6 +431,11 @@ static int parse_connection_item(yaml_reader *r, const yaml_cursor *c, lhd_vehic
 static int parse_load_case_item(yaml_reader *r, const yaml_cursor *c, lhd_vehicle *veh,
                                 void *item) {
   return parse_load_case(r, c, veh, item);
+}
+
+static int parse_operating_force_item(yaml_reader *r, const yaml_cursor *c, lhd_vehicle *veh,
+                                      void *item) {
+  return parse_operating_force(r, c, veh, item);
 }
 
 static int parse_list(yaml_reader *r, const yaml_cursor *root, const char *key, bool required,
@@ -329,7 +470,8 @@ static int parse_list(yaml_reader *r, const yaml_cursor *root, const char *key, 
 int lhd_vehicle_file_load(const char *path, lhd_vehicle *out, char *message,
                           size_t message_size) {
   static const char *const keys[] = {"name", "description", "gravity", "bodies", "connections",
-                                     "load_cases", "seat", "source", NULL};
+                                     "load_cases", "seat", "operating_forces", "source",
+                                     NULL};
   yaml_reader r;
   yaml_cursor root, v;
   lhd_vehicle veh;
@@ -367,6 +509,15 @@ int lhd_vehicle_file_load(const char *path, lhd_vehicle *out, char *message,
   }
   if (!status) status = yaml_child(&r, &root, "seat", false, &v);
   if (!status && v.node) status = parse_seat(&r, &v, &veh);
+  if (!status)
+    status = parse_list(&r, &root, "operating_forces", false, sizeof(lhd_operating_force),
+                        parse_operating_force_item, &veh, (void **)&veh.operating_forces,
+                        &veh.n_operating_forces);
+  if (!status && veh.n_operating_forces > LHD_OPERATING_FORCES_MAX) {
+    yaml_cursor list;
+    yaml_child(&r, &root, "operating_forces", true, &list);
+    status = yaml_error(&r, &list, "more than %d operating forces", LHD_OPERATING_FORCES_MAX);
+  }
   if (status == LHD_ENOMEM && message && message_size)
     snprintf(message, message_size, "%s: error: out of memory", path);
   if (!status) {

@@ -38,8 +38,8 @@ static void load_text(const char *file, const char *text, lhd_vehicle *veh) {
 
 /* Collects samples into arrays. */
 typedef struct {
-  size_t n, cap, dofs, stops, contacts;
-  double *t, *acc, *q, *qd, *travel, *force, *load;
+  size_t n, cap, dofs, stops, contacts, series, forces;
+  double *t, *acc, *q, *qd, *travel, *force, *load, *sd, *op;
 } recorder;
 
 static int record(const lhd_simulate_sample *s, void *user) {
@@ -53,6 +53,8 @@ static int record(const lhd_simulate_sample *s, void *user) {
     r->travel = realloc(r->travel, (r->stops + 1) * r->cap * sizeof *r->travel);
     r->force = realloc(r->force, (r->stops + 1) * r->cap * sizeof *r->force);
     r->load = realloc(r->load, (r->contacts + 1) * r->cap * sizeof *r->load);
+    r->sd = realloc(r->sd, (r->series + 1) * r->cap * sizeof *r->sd);
+    r->op = realloc(r->op, (r->forces + 1) * r->cap * sizeof *r->op);
   }
   size_t i = r->n++;
   r->t[i] = s->t_s;
@@ -64,6 +66,8 @@ static int record(const lhd_simulate_sample *s, void *user) {
     memcpy(r->force + r->stops * i, s->stop_force_N, r->stops * sizeof(double));
   }
   if (r->contacts) memcpy(r->load + r->contacts * i, s->tyre_load_N, r->contacts * sizeof(double));
+  if (r->series) memcpy(r->sd + r->series * i, s->series_deflection_m, r->series * sizeof(double));
+  if (r->forces) memcpy(r->op + r->forces * i, s->operating_force_N, r->forces * sizeof(double));
   return 0;
 }
 
@@ -75,6 +79,8 @@ static void recorder_free(recorder *r) {
   free(r->travel);
   free(r->force);
   free(r->load);
+  free(r->sd);
+  free(r->op);
   memset(r, 0, sizeof *r);
 }
 
@@ -481,7 +487,9 @@ static void check_monte_carlo(const char *file, const char *load_case, char road
     lhd_profile_info info;
     lhd_profile_get_info(prof, &info);
     lhd_simulate_config cfg = {.duration_s = T, .warmup_s = 2.0, .road = profile_input,
-                               .road_user = prof, .max_step_s = 1.0 / info.f_max_hz};
+                               .road_user = prof, .max_step_s = 1.0 / info.f_max_hz,
+                               .speed_m_s = v, .operating_forces = true,
+                               .force_seed = 11 + run};
     lhd_simulate_result res;
     assert_int_equal(simulate(&veh, &m, &cfg, &res), LHD_OK);
     for (int a = 0; a < 3; a++) {
@@ -522,10 +530,437 @@ static void test_monte_carlo_default_vehicle(void **state) {
   (void)state;
   /* the seed's 6-DOF pitch-plane model: front and rear contacts with the wheelbase delay */
   check_monte_carlo("seed-6dof.yaml", "empty", 'C', 10, 60, LHD_PROFILE_FIXED, 2);
-  /* the 3-D R1700G (two tracks with coherence, delay): lightly damped lateral and roll modes
-   * make the statistical bandwidth small (0.08-0.4 Hz), so 60 s pin the r.m.s. down to only
-   * 10-23 % (one sigma) */
+  /* the 3-D R1700G (two tracks with coherence, delay, rolling tyres: slip branches and a
+   * singular K): 60 s pin the r.m.s. down to 4-8 % (one sigma) */
   check_monte_carlo("r1700g.yaml", "loaded_tramming", 'C', 10, 60, LHD_PROFILE_FIXED, 2);
+}
+
+/* ---------------------------------------------------------------- series branches */
+
+static double cubic(const double a[4], double x) {
+  return ((a[3] * x + a[2]) * x + a[1]) * x + a[0];
+}
+
+/* Roots of a[0] + a[1] p + a[2] p^2 + a[3] p^3 with all a > 0 (one negative real root): the real
+ * root by bisection then Newton, the other two from the deflated quadratic. */
+static void cubic_roots(const double a[4], double complex p[3]) {
+  double lo = -1.0, hi = 0.0;
+  while (cubic(a, lo) > 0) lo *= 2;
+  for (int i = 0; i < 200; i++) {
+    double mid = 0.5 * (lo + hi);
+    if (cubic(a, mid) > 0) hi = mid;
+    else lo = mid;
+  }
+  double r = 0.5 * (lo + hi);
+  for (int i = 0; i < 3; i++) r -= cubic(a, r) / ((3 * a[3] * r + 2 * a[2]) * r + a[1]);
+  double b1 = a[2] + a[3] * r, b0 = a[1] + b1 * r; /* a3 p^2 + b1 p + b0 */
+  double complex d = csqrt(b1 * b1 - 4 * a[3] * b0 + 0.0 * I);
+  p[0] = r;
+  p[1] = (-b1 + d) / (2 * a[3]);
+  p[2] = (-b1 - d) / (2 * a[3]);
+}
+
+/* A mass on a spring k1 in parallel with a Maxwell branch (k2 in series with c2), released from
+ * x0 with the branch relaxed: m c2 x''' + m k2 x'' + (k1 + k2) c2 x' + k1 k2 x = 0, so
+ * x = sum R_i e^{p_i t} over the cubic's roots with R_i = [x'' - (p_j + p_k) x' + p_j p_k x](0)
+ * / ((p_i - p_j)(p_i - p_k)), x'(0) = 0, x''(0) = -k1 x0 / m; the branch's spring deflection
+ * follows from m x'' = -k1 x - k2 s (up to the sign of its row). */
+static void test_maxwell_free_decay(void **state) {
+  (void)state;
+  lhd_vehicle veh;
+  lhd_model m;
+  const double mass = 1000, k1 = 4e5, k2 = 2e5, c2 = 3000, x0 = 0.01;
+  load_text("maxwell.yaml",
+            "name: maxwell\nbodies:\n  - {name: mass, mass: 1000, cg: [0, 0, 1], dofs: [z]}\n"
+            "connections:\n  - {name: mount, a: mass, b: ground, point: [0, 0, 0.5], kz: 4.0e5}\n"
+            "seat: {body: mass, point: [0, 0, 1]}\n",
+            &veh);
+  veh.connections[0].maxwell[0] = (lhd_maxwell){.direction = LHD_DOF_Z, .k = k2, .c = c2};
+  veh.connections[0].n_maxwell = 1;
+  assert_int_equal(lhd_model_assemble(&veh, 0, &m, NULL, 0), LHD_OK);
+  assert_int_equal(m.n, 1);
+  assert_int_equal(m.n_series, 1);
+  double d = m.series_map[0];
+  assert_close(fabs(d), 1.0, 1e-15);
+  double complex p[3];
+  double coef[4] = {k1 * k2, (k1 + k2) * c2, mass * k2, mass * c2}, xdd0 = -k1 * x0 / mass;
+  cubic_roots(coef, p);
+  double complex R[3];
+  for (int i = 0; i < 3; i++) {
+    double complex pj = p[(i + 1) % 3], pk = p[(i + 2) % 3];
+    R[i] = (xdd0 + pj * pk * x0) / ((p[i] - pj) * (p[i] - pk));
+    double complex res = ((mass * c2 * p[i] + mass * k2) * p[i] + (k1 + k2) * c2) * p[i] + k1 * k2;
+    assert_true(cabs(res) < 1e-9 * k1 * k2);
+  }
+  double q0[1] = {x0};
+  recorder rec = {.dofs = 1, .series = 1};
+  lhd_simulate_config cfg = {.duration_s = 2, .rate_hz = 1000, .q0 = q0, .rtol = 1e-11,
+                             .atol = 1e-15, .max_steps = 100000, .on_sample = record,
+                             .sample_user = &rec};
+  lhd_simulate_result res;
+  assert_int_equal(simulate(&veh, &m, &cfg, &res), LHD_OK);
+  assert_int_equal(rec.n, 2000);
+  double ex = 0, ea = 0, es = 0, amax = 0, smax = 0;
+  for (size_t i = 0; i < rec.n; i++) {
+    double complex x = 0, xdd = 0;
+    for (int j = 0; j < 3; j++) {
+      double complex e = R[j] * cexp(p[j] * rec.t[i]);
+      x += e;
+      xdd += p[j] * p[j] * e;
+    }
+    double sx = -(mass * creal(xdd) + k1 * creal(x)) / (d * k2);
+    ex = fmax(ex, fabs(rec.q[i] - creal(x)));
+    ea = fmax(ea, fabs(rec.acc[3 * i + 2] - creal(xdd)));
+    es = fmax(es, fabs(rec.sd[i] - sx));
+    amax = fmax(amax, fabs(creal(xdd)));
+    smax = fmax(smax, fabs(sx));
+  }
+  print_message("Maxwell free decay: roots %.6g, %.6g +- %.6gi 1/s; max error x %.2e of x0, x'' "
+                "%.2e, series deflection %.2e of their peaks\n",
+                creal(p[0]), creal(p[1]), fabs(cimag(p[1])), ex / x0, ea / amax, es / smax);
+  assert_true(ex < 1e-5 * x0);
+  assert_true(ea < 1e-5 * amax);
+  assert_true(es < 1e-5 * smax);
+  recorder_free(&rec);
+  lhd_model_free(&m);
+  lhd_vehicle_free(&veh);
+}
+
+/* A mass on a rolling tyre (x, z): fore-aft only the carcass spring k in series with the slip
+ * damper C / v restrains it, C = c_kappa_per_load * m g. With w = x' from w(0) = u0 and the
+ * branch relaxed, w'' + a w' + (k / m) w = 0, a = k v / C: the fore-aft mode's damping depends on
+ * the speed. While the tyre is lifted off the road nothing acts fore-aft. */
+static void test_rolling_tyre(void **state) {
+  (void)state;
+  lhd_vehicle veh;
+  lhd_model m;
+  const double mass = 1000, kx = 3.6e5, ckappa = 15, u0 = 0.1;
+  load_text("rolling.yaml",
+            "name: rolling\nbodies:\n  - {name: mass, mass: 1000, cg: [0, 0, 1], dofs: [x, z]}\n"
+            "connections:\n  - {name: tyre, a: mass, b: road, point: [0, 0, 0.5], kz: 4.0e5,\n"
+            "     cz: 4000}\n"
+            "seat: {body: mass, point: [0, 0, 1]}\n",
+            &veh);
+  lhd_connection *tyre = &veh.connections[0];
+  tyre->rolling.enabled = 1;
+  tyre->rolling.carcass_k[0] = kx;
+  tyre->rolling.carcass_k[1] = 3.2e5;
+  tyre->rolling.slip_per_load[0] = ckappa;
+  tyre->rolling.slip_per_load[1] = 6;
+  assert_int_equal(lhd_model_assemble(&veh, 0, &m, NULL, 0), LHD_OK);
+  assert_int_equal(m.n, 2);
+  size_t jx = m.dof_kind[0] == LHD_DOF_X ? 0 : 1;
+  double C = ckappa * mass * veh.gravity_m_per_s2;
+  double qd0[2] = {0, 0};
+  qd0[jx] = u0;
+  for (int pass = 0; pass < 2; pass++) {
+    double v = pass ? 5.0 : 1.0, a = kx * v / C, w2 = kx / mass, wd = sqrt(w2 - a * a / 4);
+    recorder rec = {.dofs = 2};
+    lhd_simulate_config cfg = {.duration_s = 2, .rate_hz = 1000, .qdot0 = qd0, .speed_m_s = v,
+                               .rtol = 1e-11, .atol = 1e-15, .max_steps = 100000,
+                               .on_sample = record, .sample_user = &rec};
+    lhd_simulate_result res;
+    assert_int_equal(simulate(&veh, &m, &cfg, &res), LHD_OK);
+    double err = 0;
+    for (size_t i = 0; i < rec.n; i++) {
+      double t = rec.t[i];
+      double w = u0 * exp(-a * t / 2) * (cos(wd * t) + a / (2 * wd) * sin(wd * t));
+      err = fmax(err, fabs(rec.qd[2 * i + jx] - w));
+    }
+    print_message("rolling tyre at %g m/s: fore-aft mode %.4f Hz, damping ratio %.4f; max "
+                  "velocity error %.2e of u0\n",
+                  v, sqrt(w2) / (2 * LHD_PI), a / (2 * sqrt(w2)), err / u0);
+    assert_true(err < 1e-5 * u0);
+    recorder_free(&rec);
+  }
+  /* over a bump the tyre lifts off: no fore-aft force while airborne, the slip force returns
+   * at touch-down */
+  bump_road bump = {0.15, 0.05, 0.08};
+  recorder rec = {.dofs = 2, .contacts = 1, .series = m.n_series};
+  lhd_simulate_config cfg = {.duration_s = 1.5, .qdot0 = qd0, .speed_m_s = 5, .road = bump_input,
+                             .road_user = &bump, .max_step_s = 0.005, .tyre_lift_off = true,
+                             .on_sample = record, .sample_user = &rec};
+  lhd_simulate_result res;
+  assert_int_equal(simulate(&veh, &m, &cfg, &res), LHD_OK);
+  size_t bx = m.n_series;
+  for (size_t b = 0; b < m.n_series; b++)
+    if (m.series[b].direction == LHD_DOF_X) bx = b;
+  assert_true(bx < m.n_series);
+  double dx = m.series_map[bx * m.n + jx], kb = m.series[bx].k;
+  size_t airborne = 0;
+  double worst = 0, amax_after = 0, last_air = INFINITY;
+  for (size_t i = 0; i < rec.n; i++) {
+    double ax = rec.acc[3 * i + 0];
+    if (rec.load[i] == 0.0) {
+      airborne++;
+      last_air = rec.t[i];
+      assert_true(ax == 0.0);
+    } else {
+      /* on the ground the slip branch is the only fore-aft force: m x'' = -d k s */
+      worst = fmax(worst, fabs(ax + dx * kb * rec.sd[m.n_series * i + bx] / mass));
+      if (rec.t[i] > last_air) amax_after = fmax(amax_after, fabs(ax));
+    }
+  }
+  print_message("rolling tyre over a bump: %zu lift-offs, %zu samples airborne (fore-aft "
+                "acceleration 0 there); on the ground x'' = -d k s / m to %.2e m/s^2, up to "
+                "%.3g m/s^2 after the touch-down\n",
+                res.lift_offs, airborne, worst, amax_after);
+  assert_true(res.lift_offs >= 1);
+  assert_true(airborne > 5);
+  assert_true(worst < 1e-9);
+  assert_true(amax_after > 0.05);
+  recorder_free(&rec);
+  lhd_model_free(&m);
+  lhd_vehicle_free(&veh);
+}
+
+/* ---------------------------------------------------------------- operating forces */
+
+/* One-sided PSD of a band-pass operating force, from its definition in lhd_vehicle.h. */
+static double band_pass_psd(double rms, double fc, double zeta, double f) {
+  double wc = 2 * LHD_PI * fc, w = 2 * LHD_PI * f, q = rms * rms / (zeta * wc);
+  double num = 2 * zeta * wc * w, re = wc * wc - w * w;
+  return 2 * q * num * num / (re * re + num * num);
+}
+
+/* Composite Simpson rule of g over [0, b] with an even number of intervals. */
+static double simpson(double (*g)(double, const double *), const double *par, double b,
+                      size_t intervals) {
+  double h = b / (double)intervals, s = g(0, par) + g(b, par);
+  for (size_t i = 1; i < intervals; i++) s += (i % 2 ? 4 : 2) * g((double)i * h, par);
+  return s * h / 3;
+}
+
+/* par: rms, fc, zeta, m, k, c; power: 1 (G_x) or 2 (G_x^2); stored in par[6]. */
+static double response_psd(double f, const double *par) {
+  double w = 2 * LHD_PI * f, re = par[4] - par[3] * w * w, im = par[5] * w;
+  double g = band_pass_psd(par[0], par[1], par[2], f) / (re * re + im * im);
+  return par[6] == 2 ? g * g : g;
+}
+
+static double force_psd_of(double f, const double *par) {
+  return band_pass_psd(par[0], par[1], par[2], f);
+}
+
+/* A 1-DOF body (m, k, c on the ground) with one operating force at its CG. */
+static void load_forced_sdof(lhd_vehicle *veh, lhd_model *m, const double par[6]) {
+  char text[512];
+  snprintf(text, sizeof text,
+           "name: forced\nbodies:\n  - {name: mass, mass: %.17g, cg: [0, 0, 1], dofs: [z]}\n"
+           "connections:\n  - {name: spring, a: mass, b: ground, point: [0, 0, 0.5], kz: %.17g, "
+           "cz: %.17g}\nseat: {body: mass, point: [0, 0, 1]}\n",
+           par[3], par[4], par[5]);
+  load_text("forced.yaml", text, veh);
+  veh->operating_forces = calloc(1, sizeof *veh->operating_forces);
+  assert_non_null(veh->operating_forces);
+  veh->n_operating_forces = 1;
+  lhd_operating_force *f = &veh->operating_forces[0];
+  snprintf(f->name, sizeof f->name, "traction");
+  f->body = 0;
+  f->point_m[2] = 1.0;
+  f->direction = LHD_DOF_Z;
+  f->rms_N = par[0];
+  f->centre_hz = par[1];
+  f->damping_ratio = par[2];
+  assert_int_equal(lhd_model_assemble(veh, 0, m, NULL, 0), LHD_OK);
+  assert_int_equal(m->n_forces, 1);
+  assert_close(m->Bf[0], 1.0, 1e-15);
+}
+
+/* Displacement r.m.s. of the forced 1-DOF body over `runs` seeds against the closed-form
+ * variance int_0^inf G_F |H|^2 df, H = 1 / (k - m w^2 + i c w), by a fine Simpson quadrature:
+ * every run within 3 Monte-Carlo standard errors 1 / (2 sqrt(B_e T)) (B_e = (int G_x)^2 /
+ * int G_x^2). The fixed-amplitude synthesis makes the mean square over the run the line sum
+ * sum_k G_F(f_k) |H(f_k)|^2 / T, checked much tighter. */
+static void test_operating_force_response(void **state) {
+  (void)state;
+  double par[7] = {2000, 3.0, 0.4, 1000, 1.6e5, 2500, 1};
+  lhd_vehicle veh;
+  lhd_model m;
+  load_forced_sdof(&veh, &m, par);
+  const double T = 60, f_top = LHD_SIMULATE_FORCE_F_MAX_DEFAULT;
+  double var = simpson(response_psd, par, 200, 2000000);
+  par[6] = 2;
+  double var2 = simpson(response_psd, par, 200, 2000000);
+  par[6] = 1;
+  double Be = var * var / var2, se = 0.5 / sqrt(Be * T);
+  double lines = 0;
+  for (size_t k = 1; k <= (size_t)floor(f_top * T + 1e-9); k++)
+    lines += response_psd((double)k / T, par) / T;
+  double peak[3];
+  for (unsigned seed = 1; seed <= 3; seed++) {
+    recorder rec = {.dofs = 1, .forces = 1};
+    lhd_simulate_config cfg = {.duration_s = T, .warmup_s = 10, .operating_forces = true,
+                               .force_seed = seed, .on_sample = record, .sample_user = &rec};
+    lhd_simulate_result res;
+    assert_int_equal(simulate(&veh, &m, &cfg, &res), LHD_OK);
+    double ms = 0, pk = 0;
+    for (size_t i = 0; i < rec.n; i++) {
+      ms += rec.q[i] * rec.q[i] / (double)rec.n;
+      pk = fmax(pk, fabs(rec.q[i]));
+    }
+    peak[seed - 1] = pk;
+    double e = sqrt(ms / var) - 1;
+    print_message("operating force on a 1-DOF body, seed %u: displacement r.m.s. %.6g mm vs "
+                  "%.6g mm (closed form): %+.3f %%, standard error %.2f %% (%.2f se); vs the "
+                  "line sum %+.2e; peak %.4g mm\n",
+                  seed, 1e3 * sqrt(ms), 1e3 * sqrt(var), 100 * e, 100 * se, fabs(e) / se,
+                  sqrt(ms / lines) - 1, 1e3 * pk);
+    assert_true(fabs(e) < 3 * se);
+    assert_true(fabs(sqrt(ms / lines) - 1) < 1e-3);
+    recorder_free(&rec);
+  }
+  /* the phases differ: so do the waveforms */
+  assert_true(fabs(peak[0] / peak[1] - 1) > 1e-3 && fabs(peak[1] / peak[2] - 1) > 1e-3);
+  lhd_model_free(&m);
+  lhd_vehicle_free(&veh);
+}
+
+/* The synthesized force: over the output samples its mean square is the line sum (exact up to
+ * the table interpolation), which is the band's share int_0^f_max G_F df of rms^2 (a
+ * rectangle rule) and falls short of rms^2 by about (4 zeta / pi) (f_c / f_max); the same seed
+ * gives the same force, another seed another one. */
+static void test_operating_force_synthesis(void **state) {
+  (void)state;
+  double par[7] = {1500, 2.0, 0.3, 800, 1.0e5, 2000, 1};
+  lhd_vehicle veh;
+  lhd_model m;
+  load_forced_sdof(&veh, &m, par);
+  const double T = 40;
+  double *first = NULL, maxdiff = 0;
+  for (unsigned pass = 0; pass < 3; pass++) {
+    recorder rec = {.dofs = 1, .forces = 1};
+    lhd_simulate_config cfg = {.duration_s = T, .rate_hz = 250, .warmup_s = 1,
+                               .operating_forces = true, .force_seed = pass < 2 ? 7 : 8,
+                               .on_sample = record, .sample_user = &rec};
+    lhd_simulate *sim = NULL;
+    char why[256];
+    assert_int_equal(lhd_simulate_create(&veh, &m, &cfg, &sim, why, sizeof why), LHD_OK);
+    lhd_simulate_force_info info;
+    assert_int_equal(lhd_simulate_get_force_info(sim, 0, &info), LHD_OK);
+    assert_int_equal(lhd_simulate_get_force_info(sim, 1, &info), LHD_EINVAL);
+    assert_int_equal(lhd_simulate_get_force_info(sim, 0, &info), LHD_OK);
+    lhd_simulate_result res;
+    assert_int_equal(lhd_simulate_run(sim, &res), LHD_OK);
+    lhd_simulate_destroy(sim);
+    assert_int_equal(info.lines, 4000);
+    assert_close(info.f_min_hz, 1 / T, 1e-12);
+    assert_close(info.f_max_hz, 100, 1e-12);
+    assert_close(info.target_rms_N, par[0], 1e-15);
+    double mean = 0, ms = 0;
+    for (size_t i = 0; i < rec.n; i++) {
+      mean += rec.op[i] / (double)rec.n;
+      ms += rec.op[i] * rec.op[i] / (double)rec.n;
+    }
+    double band = simpson(force_psd_of, par, info.f_max_hz, 400000);
+    double deficit = 1 - info.rms_N * info.rms_N / (par[0] * par[0]);
+    double stated = 4 * par[2] / LHD_PI * par[1] / info.f_max_hz;
+    print_message("synthesized force (seed %d): r.m.s. over the samples %.6f N, stated %.6f N "
+                  "(%+.1e), band integral %.6f N (%+.1e), target %.0f N: deficit %.4f %% vs "
+                  "(4 zeta / pi) f_c / f_max %.4f %%; mean %.3g N\n",
+                  pass < 2 ? 7 : 8, sqrt(ms), info.rms_N, sqrt(ms) / info.rms_N - 1, sqrt(band),
+                  info.rms_N / sqrt(band) - 1, par[0], 100 * deficit, 100 * stated, mean);
+    assert_true(fabs(sqrt(ms) / info.rms_N - 1) < 1e-4);
+    assert_true(fabs(info.rms_N / sqrt(band) - 1) < 1e-4);
+    assert_true(fabs(deficit / stated - 1) < 0.05);
+    assert_true(fabs(mean) < 1e-6 * par[0]);
+    if (pass == 0) {
+      first = malloc(rec.n * sizeof *first);
+      memcpy(first, rec.op, rec.n * sizeof *first);
+    } else {
+      for (size_t i = 0; i < rec.n; i++) maxdiff = fmax(maxdiff, fabs(rec.op[i] - first[i]));
+      if (pass == 1) assert_true(maxdiff == 0.0);
+    }
+    recorder_free(&rec);
+  }
+  assert_true(maxdiff > 0.5 * par[0]);
+  free(first);
+  lhd_model_free(&m);
+  lhd_vehicle_free(&veh);
+}
+
+/* Speed and operating-force input errors. */
+static void test_series_force_errors(void **state) {
+  (void)state;
+  lhd_vehicle veh;
+  lhd_model m;
+  char why[256];
+  lhd_simulate *sim = NULL;
+  load_text("rolling.yaml",
+            "name: rolling\nbodies:\n  - {name: mass, mass: 1000, cg: [0, 0, 1], dofs: [x, z]}\n"
+            "connections:\n  - {name: tyre, a: mass, b: road, point: [0, 0, 0.5], kz: 4.0e5,\n"
+            "     cz: 4000}\n"
+            "seat: {body: mass, point: [0, 0, 1]}\n",
+            &veh);
+  veh.connections[0].rolling = (lhd_rolling_tyre){.enabled = 1, .carcass_k = {3.6e5, 3.2e5},
+                                                  .slip_per_load = {15, 6}};
+  assert_int_equal(lhd_model_assemble(&veh, 0, &m, NULL, 0), LHD_OK);
+  lhd_simulate_config cfg = {.duration_s = 1};
+  /* a slip damper needs the speed */
+  assert_int_equal(lhd_simulate_create(&veh, &m, &cfg, &sim, why, sizeof why), LHD_EINVAL);
+  print_message("no speed: %s\n", why);
+  assert_non_null(strstr(why, "speed"));
+  assert_non_null(strstr(why, "tyre"));
+  cfg.speed_m_s = -2;
+  assert_int_equal(lhd_simulate_create(&veh, &m, &cfg, &sim, why, sizeof why), LHD_EINVAL);
+  assert_non_null(strstr(why, "speed"));
+  cfg.speed_m_s = NAN;
+  assert_int_equal(lhd_simulate_create(&veh, &m, &cfg, &sim, why, sizeof why), LHD_EINVAL);
+  cfg.speed_m_s = INFINITY;
+  assert_int_equal(lhd_simulate_create(&veh, &m, &cfg, &sim, why, sizeof why), LHD_EINVAL);
+  assert_null(sim);
+  cfg.speed_m_s = 3;
+  assert_int_equal(lhd_simulate_create(&veh, &m, &cfg, &sim, why, sizeof why), LHD_OK);
+  lhd_simulate_destroy(sim);
+  sim = NULL;
+  /* a series branch without a damper */
+  double keep = m.series[0].c_speed;
+  m.series[0].c_speed = 0;
+  assert_int_equal(lhd_simulate_create(&veh, &m, &cfg, &sim, why, sizeof why), LHD_EINVAL);
+  assert_non_null(strstr(why, "damper"));
+  m.series[0].c_speed = keep;
+  /* operating forces: the model must be assembled with them, valid spectra, band below
+   * Nyquist */
+  veh.operating_forces = calloc(1, sizeof *veh.operating_forces);
+  veh.n_operating_forces = 1;
+  veh.operating_forces[0] = (lhd_operating_force){.name = "traction", .body = 0,
+                                                  .direction = LHD_DOF_X, .rms_N = 500,
+                                                  .centre_hz = 1, .damping_ratio = 0.5};
+  cfg.operating_forces = true;
+  assert_int_equal(lhd_simulate_create(&veh, &m, &cfg, &sim, why, sizeof why), LHD_EINVAL);
+  assert_non_null(strstr(why, "operating forces"));
+  lhd_model_free(&m);
+  assert_int_equal(lhd_model_assemble(&veh, 0, &m, NULL, 0), LHD_OK);
+  assert_int_equal(lhd_simulate_create(&veh, &m, &cfg, &sim, why, sizeof why), LHD_OK);
+  lhd_simulate_destroy(sim);
+  sim = NULL;
+  cfg.rate_hz = 250;
+  cfg.force_f_max_hz = 125;
+  assert_int_equal(lhd_simulate_create(&veh, &m, &cfg, &sim, why, sizeof why), LHD_EINVAL);
+  assert_non_null(strstr(why, "half the output rate"));
+  cfg.force_f_max_hz = -1;
+  assert_int_equal(lhd_simulate_create(&veh, &m, &cfg, &sim, why, sizeof why), LHD_EINVAL);
+  cfg.force_f_max_hz = 0;
+  veh.operating_forces[0].damping_ratio = 0;
+  assert_int_equal(lhd_simulate_create(&veh, &m, &cfg, &sim, why, sizeof why), LHD_EINVAL);
+  assert_non_null(strstr(why, "traction"));
+  veh.operating_forces[0].damping_ratio = 0.5;
+  /* a table beyond the limit */
+  cfg.duration_s = 86400;
+  assert_int_equal(lhd_simulate_create(&veh, &m, &cfg, &sim, why, sizeof why), LHD_ERANGE);
+  assert_non_null(strstr(why, "table points"));
+  /* forces off: nothing synthesized, the force reads 0 */
+  cfg.duration_s = 1;
+  cfg.operating_forces = false;
+  assert_int_equal(lhd_simulate_create(&veh, &m, &cfg, &sim, why, sizeof why), LHD_OK);
+  lhd_simulate_force_info info;
+  assert_int_equal(lhd_simulate_get_force_info(sim, 0, &info), LHD_OK);
+  assert_int_equal(info.lines, 0);
+  assert_close(info.target_rms_N, 500, 1e-15);
+  assert_int_equal(lhd_simulate_get_force_info(NULL, 0, &info), LHD_EINVAL);
+  lhd_simulate_destroy(sim);
+  lhd_model_free(&m);
+  lhd_vehicle_free(&veh);
 }
 
 /* ---------------------------------------------------------------- errors */
@@ -612,6 +1047,11 @@ int main(void) {
       cmocka_unit_test(test_friction_damps),
       cmocka_unit_test(test_monte_carlo_quarter_car),
       cmocka_unit_test(test_monte_carlo_default_vehicle),
+      cmocka_unit_test(test_maxwell_free_decay),
+      cmocka_unit_test(test_rolling_tyre),
+      cmocka_unit_test(test_operating_force_response),
+      cmocka_unit_test(test_operating_force_synthesis),
+      cmocka_unit_test(test_series_force_errors),
       cmocka_unit_test(test_errors),
   };
   if (enter_scratch_dir()) return 1;

@@ -335,7 +335,9 @@ static void symmetric_response(const lhd_vehicle *veh, const lhd_model *model, c
   lhd_road road;
   assert_int_equal(lhd_road_iso8608('D', &road), LHD_OK);
   road.coherence = coherence;
-  lhd_response_input in = {.speed_m_s = 10.0 / 3.6, .road = &road};
+  /* the road alone: the operating forces include a lateral one */
+  static const double no_forces[LHD_OPERATING_FORCES_MAX];
+  lhd_response_input in = {.speed_m_s = 10.0 / 3.6, .road = &road, .force_scale = no_forces};
   lhd_response_result res = {.output_rms = NULL};
   assert_int_equal(lhd_response_evaluate(veh, model, NULL, 0, &in, method, &res), LHD_OK);
   memcpy(seat, res.aw_m_s2, sizeof res.aw_m_s2);
@@ -583,6 +585,8 @@ static void planar_variant(lhd_vehicle *v, int sprung, double K2, double C2, dou
     lhd_connection *c = &v->connections[i];
     for (int d = 0; d < LHD_DOF_COUNT; d++)
       if (d != LHD_DOF_Z) c->k[d] = c->c[d] = 0.0;
+    c->rolling.enabled = 0; /* the tyres' in-plane slip branches couple x, y */
+    c->n_maxwell = 0;
     for (size_t r = 0; r < sizeof rigid / sizeof rigid[0]; r++)
       if (!strcmp(c->name, rigid[r])) c->rigid_mask = LHD_DOF_ALL;
     /* a rigid joint of the planar model holds the planar directions only: a rigid x between
@@ -656,8 +660,16 @@ static void test_reduction_to_6dof(void **state) {
 
 /* ------------------------------------------------------------------ validation study */
 
-/* studies/validation-eger.yaml: the calibrated road gives the measured awz; the response is
- * linear, so a 4x rougher road doubles every axis. */
+/* Eger et al. (2008), seven LHDs: mean and standard deviation of the weighted seat awz (m/s^2),
+ * studies/validation/eger2008-seat-wbv.csv. */
+static const double eger_awz[7][2] = {{0.65, 0.19}, {0.78, 0.23}, {0.97, 0.23}, {0.61, 0.16},
+                                      {1.06, 0.34}, {0.74, 0.26}, {0.56, 0.09}};
+
+/* studies/validation-eger.yaml: its road is the fleet calibration on awz. With one scale
+ * parameter, awz^2 = g R, the weighted least squares in log space has the closed form
+ * ln awz = sum w_i ln awz_i / sum w_i, w_i = (mean_i / sd_i)^2 - the road alone must give that.
+ * The inputs are independent, so the mean squares of the road alone and of each operating force
+ * alone add up to those of all together; and 4x the roughness doubles the road's part. */
 static void test_validation_study(void **state) {
   (void)state;
   char path[1024], msg[1024];
@@ -670,24 +682,45 @@ static void test_validation_study(void **state) {
   lhd_scenario *sc = &st.ensemble.scenarios[0];
   assert_string_equal(st.vehicle.load_cases[sc->load_case].name, "loaded_tramming");
   assert_close(sc->speed_m_s, 10.0 / 3.6, 1e-12);
+  size_t nf = st.vehicle.n_operating_forces;
+  assert_true(nf >= 2);
   lhd_model model;
   assert_int_equal(lhd_model_assemble(&st.vehicle, sc->load_case, &model, NULL, 0), LHD_OK);
-  double aw[2][3];
-  for (int r = 0; r < 2; r++) {
+  /* runs: all inputs, road alone, road 4x alone, then each force alone (road 1e-12 as rough) */
+  double aw[3 + LHD_OPERATING_FORCES_MAX][3];
+  for (size_t r = 0; r < 3 + nf; r++) {
     lhd_road road = sc->road;
-    if (r) road.gd_n0_m3 *= 4.0;
-    lhd_response_input in = {.speed_m_s = sc->speed_m_s, .road = &road};
+    double scale[LHD_OPERATING_FORCES_MAX];
+    memcpy(scale, sc->force_scale, sizeof scale);
+    if (r == 1 || r == 2)
+      for (size_t f = 0; f < nf; f++) scale[f] = 0.0;
+    if (r == 2) road.gd_n0_m3 *= 4.0;
+    if (r >= 3) {
+      road.gd_n0_m3 *= 1e-12;
+      for (size_t f = 0; f < nf; f++) scale[f] = f == r - 3 ? sc->force_scale[f] : 0.0;
+    }
+    lhd_response_input in = {.speed_m_s = sc->speed_m_s, .road = &road, .force_scale = scale};
     lhd_response_result res = {.output_rms = NULL};
-    assert_int_equal(lhd_response_evaluate(&st.vehicle, &model, NULL, 0, &in, LHD_RESPONSE_COVARIANCE, &res),
-                     LHD_OK);
+    assert_int_equal(lhd_response_evaluate(&st.vehicle, &model, NULL, 0, &in,
+                                           LHD_RESPONSE_COVARIANCE, &res), LHD_OK);
     memcpy(aw[r], res.aw_m_s2, sizeof aw[r]);
   }
-  print_message("Eger A-2: predicted awx %.4f (measured 0.66, %+.1f %%), awy %.4f (0.49, %+.1f %%),"
-                " awz %.4f (0.97, calibrated) m/s^2 at Gd(n0) = %.4g m^3\n",
-                aw[0][0], 100 * (aw[0][0] / 0.66 - 1), aw[0][1], 100 * (aw[0][1] / 0.49 - 1), aw[0][2],
-                sc->road.gd_n0_m3);
-  assert_close(aw[0][2], 0.97, 5e-4);
-  for (int a = 0; a < 3; a++) assert_close(aw[1][a], 2.0 * aw[0][a], 1e-9);
+  double num = 0.0, den = 0.0;
+  for (int i = 0; i < 7; i++) {
+    double w = pow(eger_awz[i][0] / eger_awz[i][1], 2);
+    num += w * log(eger_awz[i][0]);
+    den += w;
+  }
+  print_message("fleet calibration: predicted awx %.4f awy %.4f awz %.4f m/s^2 (road alone %.4f %.4f"
+                " %.4f) at Gd(n0) = %.4g m^3\n", aw[0][0], aw[0][1], aw[0][2], aw[1][0], aw[1][1],
+                aw[1][2], sc->road.gd_n0_m3);
+  assert_close(aw[1][2], exp(num / den), 1e-4); /* the file's Gd(n0) has 6 digits */
+  for (int a = 0; a < 3; a++) {
+    double sum = aw[1][a] * aw[1][a] * (1.0 + 1e-12);
+    for (size_t f = 0; f < nf; f++) sum += aw[3 + f][a] * aw[3 + f][a];
+    assert_close(aw[0][a] * aw[0][a], sum, 1e-9);
+    assert_close(aw[2][a], 2.0 * aw[1][a], 1e-9);
+  }
   /* ISO 8608 class D: 512e-6 <= Gd(n0) < 2048e-6 m^3 */
   assert_true(sc->road.gd_n0_m3 >= 512e-6 && sc->road.gd_n0_m3 < 2048e-6);
   lhd_model_free(&model);

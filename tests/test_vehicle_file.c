@@ -33,18 +33,80 @@ static const char base[] =
     "    k: 1.0e5\n"                             /* 19 */
     "    c: 2000\n";                             /* 20 */
 
-/* base with the first occurrence of `from` replaced by `to`, parsed; returns the status. */
-static int load_variant(const char *from, const char *to, char *msg, size_t size) {
-  char text[4096];
-  const char *at = strstr(base, from);
+/* The newer keys: series branches (maxwell), a rolling tyre, the seat's yaw and operating
+ * forces. Line numbers are those of the error messages below. */
+static const char ext[] =
+    "name: t2\n"                                                        /* 1 */
+    "bodies:\n"                                                         /* 2 */
+    "  - name: frame\n"                                                 /* 3 */
+    "    mass: 100\n"                                                   /* 4 */
+    "    cg: [0, 0, 1]\n"                                               /* 5 */
+    "    inertia: [10, 20, 30]\n"                                       /* 6 */
+    "    dofs: [x, y, z, rx, ry]\n"                                     /* 7 */
+    "  - name: cab\n"                                                   /* 8 */
+    "    mass: 20\n"                                                    /* 9 */
+    "    cg: [0, 0, 2]\n"                                               /* 10 */
+    "    dofs: [z]\n"                                                   /* 11 */
+    "connections:\n"                                                    /* 12 */
+    "  - name: tyre\n"                                                  /* 13 */
+    "    a: frame\n"                                                    /* 14 */
+    "    b: road\n"                                                     /* 15 */
+    "    point: [0, 0, 0]\n"                                            /* 16 */
+    "    kz: 1.0e6\n"                                                   /* 17 */
+    "    rolling: {kx: 1.6e6, ky: {value: 1.4e6, source: carcass test}, c_kappa: 16, "
+    "c_alpha: 6, source: TMeasy estimate}\n"                            /* 18 */
+    "  - name: mount\n"                                                 /* 19 */
+    "    a: cab\n"                                                      /* 20 */
+    "    b: frame\n"                                                    /* 21 */
+    "    point: [0, 0, 1.5]\n"                                          /* 22 */
+    "    axis: z\n"                                                     /* 23 */
+    "    k: 2.0e5\n"                                                    /* 24 */
+    "    c: 1000\n"                                                     /* 25 */
+    "    maxwell:\n"                                                    /* 26 */
+    "      - {k: 8.0e5, c: 1.2e5, source: hydro mount}\n"               /* 27 */
+    "      - {direction: rx, k: 3.0e4, c: {value: 500, source: guess}}\n" /* 28 */
+    "  - name: hydro\n"                                                 /* 29 */
+    "    a: frame\n"                                                    /* 30 */
+    "    b: ground\n"                                                   /* 31 */
+    "    point: [1, 0, 0]\n"                                            /* 32 */
+    "    maxwell:\n"                                                    /* 33 */
+    "      - {direction: x, k: 5.0e4, c: 2.0e3}\n"                      /* 34 */
+    "seat: {body: cab, point: [0, 0, 2.5], yaw_deg: -90, source: sideways}\n" /* 35 */
+    "operating_forces:\n"                                               /* 36 */
+    "  - name: traction\n"                                              /* 37 */
+    "    body: frame\n"                                                 /* 38 */
+    "    point: [0, 0, 0.5]\n"                                          /* 39 */
+    "    direction: x\n"                                                /* 40 */
+    "    rms: {value: 4000, source: calibrated}\n"                      /* 41 */
+    "    centre_hz: 1.5\n"                                              /* 42 */
+    "    source: shuttle\n"                                             /* 43 */
+    "  - name: bucket\n"                                                /* 44 */
+    "    body: frame\n"                                                 /* 45 */
+    "    point: [3, 0, 1]\n"                                            /* 46 */
+    "    direction: z\n"                                                /* 47 */
+    "    rms: 0\n"                                                      /* 48 */
+    "    centre_hz: 4\n"                                                /* 49 */
+    "    damping_ratio: 0.3\n";                                         /* 50 */
+
+/* `text` with the first occurrence of `from` replaced by `to`, parsed; returns the status. */
+static int load_edit(const char *text0, const char *from, const char *to, char *msg,
+                     size_t size) {
+  char text[8192];
+  const char *at = strstr(text0, from);
+  if (!at) print_error("edit: '%s' not found\n", from);
   assert_non_null(at);
-  size_t head = (size_t)(at - base);
-  snprintf(text, sizeof text, "%.*s%s%s", (int)head, base, to, at + strlen(from));
+  size_t head = (size_t)(at - text0);
+  snprintf(text, sizeof text, "%.*s%s%s", (int)head, text0, to, at + strlen(from));
   write_text_file("variant.yaml", text);
   lhd_vehicle veh;
   int status = lhd_vehicle_file_load("variant.yaml", &veh, msg, size);
   if (!status) lhd_vehicle_free(&veh);
   return status;
+}
+
+/* base with the first occurrence of `from` replaced by `to`, parsed; returns the status. */
+static int load_variant(const char *from, const char *to, char *msg, size_t size) {
+  return load_edit(base, from, to, msg, size);
 }
 
 static void test_valid_file(void **state) {
@@ -68,6 +130,12 @@ static void test_valid_file(void **state) {
   assert_int_equal(veh.n_provenance, 1);
   assert_string_equal(veh.provenance[0].key, "connections[0].kz");
   assert_string_equal(veh.provenance[0].source, "a guess");
+  /* the newer keys are optional */
+  assert_int_equal(veh.connections[0].n_maxwell, 0);
+  assert_int_equal(veh.connections[0].rolling.enabled, 0);
+  assert_int_equal(veh.n_operating_forces, 0);
+  assert_null(veh.operating_forces);
+  assert_true(veh.seat_yaw_deg == 0.0);
   lhd_vehicle_free(&veh);
 }
 
@@ -111,7 +179,8 @@ static void test_errors(void **state) {
       {"    kz: {value: 1.0e5, source: a guess}\n", "    rigid: true\n", LHD_EPARSE,
        "a road contact cannot be rigid"},
       {"    kz: {value: 1.0e5, source: a guess}\n", "", LHD_EPARSE,
-       "9:5: error: connection has no stiffness, damping or rigid direction (key connections[0])"},
+       "9:5: error: connection has no stiffness, damping, series branch or rigid direction "
+       "(key connections[0])"},
       {"    a: frame\n    b: road\n    point: [0", "    a: frame\n    b: frame\n    point: [0",
        LHD_EPARSE, "a connection must join two different bodies"},
       {"point: [0, 0, 0]", "point: [0, 0, 0]\n    point_a: [0, 0, 0]", LHD_EPARSE,
@@ -161,11 +230,279 @@ static void test_payload_and_seat(void **state) {
   assert_non_null(strstr(msg, "seat on unknown body 'chair' (key seat.body)"));
 }
 
+
+/* Provenance note recorded for key path `key`, or NULL. */
+static const char *source_of(const lhd_vehicle *veh, const char *key) {
+  for (size_t i = 0; i < veh->n_provenance; i++)
+    if (!strcmp(veh->provenance[i].key, key)) return veh->provenance[i].source;
+  return NULL;
+}
+
+static void test_extended_file(void **state) {
+  (void)state;
+  char msg[1024];
+  write_text_file("extended.yaml", ext);
+  lhd_vehicle veh;
+  int status = lhd_vehicle_file_load("extended.yaml", &veh, msg, sizeof msg);
+  if (status) print_error("%s\n", msg);
+  assert_int_equal(status, LHD_OK);
+  assert_int_equal(veh.n_connections, 3);
+
+  /* rolling tyre */
+  const lhd_connection *tyre = &veh.connections[0];
+  assert_int_equal(tyre->rolling.enabled, 1);
+  assert_true(tyre->rolling.carcass_k[0] == 1.6e6);
+  assert_true(tyre->rolling.carcass_k[1] == 1.4e6);
+  assert_true(tyre->rolling.slip_per_load[0] == 16.0);
+  assert_true(tyre->rolling.slip_per_load[1] == 6.0);
+  assert_true(tyre->k[LHD_DOF_X] == 0.0 && tyre->k[LHD_DOF_Y] == 0.0);
+  assert_true(tyre->k[LHD_DOF_Z] == 1.0e6);
+  assert_int_equal(tyre->n_maxwell, 0);
+  assert_string_equal(source_of(&veh, "connections[0].rolling.ky"), "carcass test");
+  assert_string_equal(source_of(&veh, "connections[0].rolling"), "TMeasy estimate");
+
+  /* series branches: the first defaults to the connection's axis (z) */
+  const lhd_connection *mount = &veh.connections[1];
+  assert_int_equal(mount->n_maxwell, 2);
+  assert_int_equal(mount->maxwell[0].direction, LHD_DOF_Z);
+  assert_true(mount->maxwell[0].k == 8.0e5);
+  assert_true(mount->maxwell[0].c == 1.2e5);
+  assert_int_equal(mount->maxwell[1].direction, LHD_DOF_RX);
+  assert_true(mount->maxwell[1].k == 3.0e4);
+  assert_true(mount->maxwell[1].c == 500.0);
+  assert_true(mount->k[LHD_DOF_Z] == 2.0e5 && mount->c[LHD_DOF_Z] == 1000.0);
+  assert_int_equal(mount->rolling.enabled, 0);
+  assert_string_equal(source_of(&veh, "connections[1].maxwell[0]"), "hydro mount");
+  assert_string_equal(source_of(&veh, "connections[1].maxwell[1].c"), "guess");
+
+  /* a connection made of a series branch only */
+  const lhd_connection *hydro = &veh.connections[2];
+  assert_int_equal(hydro->body_b, LHD_GROUND);
+  assert_int_equal(hydro->n_maxwell, 1);
+  assert_int_equal(hydro->maxwell[0].direction, LHD_DOF_X);
+  assert_true(hydro->maxwell[0].k == 5.0e4 && hydro->maxwell[0].c == 2.0e3);
+  for (int d = 0; d < LHD_DOF_COUNT; d++)
+    assert_true(hydro->k[d] == 0.0 && hydro->c[d] == 0.0);
+
+  /* seat */
+  assert_int_equal(veh.seat_body, 1);
+  assert_true(veh.seat_point_m[2] == 2.5);
+  assert_true(veh.seat_yaw_deg == -90.0);
+  assert_string_equal(source_of(&veh, "seat"), "sideways");
+
+  /* operating forces */
+  assert_int_equal(veh.n_operating_forces, 2);
+  const lhd_operating_force *f = &veh.operating_forces[0];
+  assert_string_equal(f->name, "traction");
+  assert_int_equal(f->body, 0);
+  assert_true(f->point_m[0] == 0.0 && f->point_m[1] == 0.0 && f->point_m[2] == 0.5);
+  assert_int_equal(f->direction, LHD_DOF_X);
+  assert_true(f->rms_N == 4000.0);
+  assert_true(f->centre_hz == 1.5);
+  assert_true(f->damping_ratio == 0.5); /* default */
+  assert_string_equal(source_of(&veh, "operating_forces[0].rms"), "calibrated");
+  assert_string_equal(source_of(&veh, "operating_forces[0]"), "shuttle");
+  f = &veh.operating_forces[1];
+  assert_string_equal(f->name, "bucket");
+  assert_int_equal(f->direction, LHD_DOF_Z);
+  assert_true(f->point_m[0] == 3.0 && f->point_m[2] == 1.0);
+  assert_true(f->rms_N == 0.0);
+  assert_true(f->centre_hz == 4.0);
+  assert_true(f->damping_ratio == 0.3);
+
+  /* what was read is what the named parameters address */
+  double value;
+  assert_int_equal(lhd_vehicle_param_get(&veh, "mount.series_kz", &value), LHD_OK);
+  assert_true(value == 8.0e5);
+  assert_int_equal(lhd_vehicle_param_get(&veh, "mount.series_crx", &value), LHD_OK);
+  assert_true(value == 500.0);
+  assert_int_equal(lhd_vehicle_param_get(&veh, "hydro.series_kx", &value), LHD_OK);
+  assert_true(value == 5.0e4);
+  assert_int_equal(lhd_vehicle_param_get(&veh, "tyre.carcass_ky", &value), LHD_OK);
+  assert_true(value == 1.4e6);
+  assert_int_equal(lhd_vehicle_param_get(&veh, "tyre.c_kappa_per_load", &value), LHD_OK);
+  assert_true(value == 16.0);
+  assert_int_equal(lhd_vehicle_param_get(&veh, "tyre.c_alpha_per_load", &value), LHD_OK);
+  assert_true(value == 6.0);
+  assert_int_equal(lhd_vehicle_param_get(&veh, "traction.rms_force", &value), LHD_OK);
+  assert_true(value == 4000.0);
+  lhd_vehicle_free(&veh);
+}
+
+static void test_extended_errors(void **state) {
+  (void)state;
+  static const char seven[] =
+      "      - {direction: x, k: 1, c: 1}\n      - {direction: y, k: 1, c: 1}\n"
+      "      - {direction: z, k: 1, c: 1}\n      - {direction: rx, k: 1, c: 1}\n"
+      "      - {direction: ry, k: 1, c: 1}\n      - {direction: rz, k: 1, c: 1}\n"
+      "      - {direction: x, k: 1, c: 1}\n";
+  static const error_case cases[] = {
+      /* maxwell */
+      {"{direction: x, k: 5.0e4", "{k: 5.0e4", LHD_EPARSE,
+       "variant.yaml:34:10: error: missing key 'direction' (the connection has no 'axis' to "
+       "default to) (key connections[2].maxwell[0])"},
+      {"direction: x, k: 5.0e4", "direction: w, k: 5.0e4", LHD_EPARSE,
+       "variant.yaml:34:21: error: unknown direction 'w' (expected x, y, z, rx, ry or rz) "
+       "(key connections[2].maxwell[0].direction)"},
+      {"direction: rx, k: 3.0e4", "direction: z, k: 3.0e4", LHD_EPARSE,
+       "variant.yaml:28:21: error: a second maxwell branch in direction z (at most one per "
+       "direction) (key connections[1].maxwell[1].direction)"},
+      {"{k: 8.0e5, c: 1.2e5, source: hydro mount}", "{direction: rx, k: 8.0e5, c: 1.2e5}",
+       LHD_EPARSE,
+       "variant.yaml:28:21: error: a second maxwell branch in direction rx (at most one per "
+       "direction) (key connections[1].maxwell[1].direction)"},
+      {"    point: [1, 0, 0]\n", "    point: [1, 0, 0]\n    rigid: [x]\n", LHD_EPARSE,
+       "variant.yaml:35:21: error: direction x is rigid and cannot have a maxwell branch "
+       "(key connections[2].maxwell[0].direction)"},
+      {"    c: 1000\n", "    c: 1000\n    rigid: [x, y, rx]\n", LHD_EPARSE,
+       "variant.yaml:29:21: error: direction rx is rigid and cannot have a maxwell branch "
+       "(key connections[1].maxwell[1].direction)"},
+      {"k: 5.0e4, c: 2.0e3", "k: 0, c: 2.0e3", LHD_EPARSE,
+       "variant.yaml:34:27: error: must be positive, found 0 (key connections[2].maxwell[0].k)"},
+      {"k: 5.0e4, c: 2.0e3}", "k: 5.0e4}", LHD_EPARSE,
+       "variant.yaml:34:10: error: missing key 'c' (key connections[2].maxwell[0])"},
+      {"{k: 8.0e5, c: 1.2e5,", "{c: 1.2e5,", LHD_EPARSE,
+       "variant.yaml:27:10: error: missing key 'k' (key connections[1].maxwell[0])"},
+      {"c: {value: 500, source: guess}", "c: {value: -500, source: guess}", LHD_EPARSE,
+       "variant.yaml:28:35: error: must be positive, found -500 (key connections[1].maxwell[1].c)"},
+      {"k: 8.0e5, c: 1.2e5", "k: 8.0e5, c: .nan", LHD_EPARSE,
+       "variant.yaml:27:23: error: non-finite number '.nan' (key connections[1].maxwell[0].c)"},
+      {"{direction: x, k: 5.0e4", "{dir: x, k: 5.0e4", LHD_EPARSE,
+       "variant.yaml:34:10: error: unknown key 'dir' (expected one of: direction, k, c, source) "
+       "(key connections[2].maxwell[0])"},
+      {"      - {direction: x, k: 5.0e4, c: 2.0e3}\n", seven, LHD_EPARSE,
+       "variant.yaml:33:5: error: 7 maxwell branches, at most 6 (one per direction) "
+       "(key connections[2].maxwell)"},
+      {"    maxwell:\n      - {direction: x, k: 5.0e4, c: 2.0e3}\n", "    maxwell: []\n",
+       LHD_EPARSE, "variant.yaml:33:5: error: 'maxwell' is empty (key connections[2].maxwell)"},
+      {"    maxwell:\n      - {direction: x, k: 5.0e4, c: 2.0e3}\n",
+       "    maxwell: {direction: x, k: 5.0e4, c: 2.0e3}\n", LHD_EPARSE,
+       "variant.yaml:33:5: error: expected a sequence, found a mapping (key connections[2].maxwell)"},
+      {"      - {direction: x, k: 5.0e4, c: 2.0e3}\n", "      - x\n", LHD_EPARSE,
+       "variant.yaml:34:9: error: expected a mapping, found a scalar (key connections[2].maxwell[0])"},
+      /* rolling */
+      {"    c: 1000\n", "    c: 1000\n    rolling: {kx: 1, ky: 1, c_kappa: 1, c_alpha: 1}\n",
+       LHD_EPARSE,
+       "variant.yaml:26:5: error: 'rolling' applies to road contacts only (b: road) "
+       "(key connections[1].rolling)"},
+      {", c_alpha: 6", "", LHD_EPARSE,
+       "variant.yaml:18:5: error: missing key 'c_alpha' (key connections[0].rolling)"},
+      {"{kx: 1.6e6, ", "{", LHD_EPARSE,
+       "variant.yaml:18:5: error: missing key 'kx' (key connections[0].rolling)"},
+      {"rolling: {kx: 1.6e6", "rolling: {kx: -1.6e6", LHD_EPARSE,
+       "variant.yaml:18:19: error: must be positive, found -1.6e+06 (key connections[0].rolling.kx)"},
+      {"value: 1.4e6, source: carcass", "value: 0, source: carcass", LHD_EPARSE,
+       "variant.yaml:18:26: error: must be positive, found 0 (key connections[0].rolling.ky)"},
+      {"c_kappa: 16", "c_kappa: 0", LHD_EPARSE,
+       "variant.yaml:18:77: error: must be positive, found 0 (key connections[0].rolling.c_kappa)"},
+      {"c_alpha: 6", "c_alpha: -6", LHD_EPARSE,
+       "variant.yaml:18:90: error: must be positive, found -6 (key connections[0].rolling.c_alpha)"},
+      {"c_kappa: 16", "ckappa: 16", LHD_EPARSE,
+       "variant.yaml:18:68: error: unknown key 'ckappa' (expected one of: kx, ky, c_kappa, "
+       "c_alpha, source) (key connections[0].rolling)"},
+      {"    kz: 1.0e6\n", "    kz: 1.0e6\n    kx: 5.0e5\n", LHD_EPARSE,
+       "variant.yaml:19:5: error: a rolling tyre replaces the x spring-damper: remove kx and cx "
+       "(key connections[0].rolling)"},
+      {"    kz: 1.0e6\n", "    kz: 1.0e6\n    cy: 100\n", LHD_EPARSE,
+       "variant.yaml:19:5: error: a rolling tyre replaces the y spring-damper: remove ky and cy "
+       "(key connections[0].rolling)"},
+      {"    kz: 1.0e6\n", "    kz: 1.0e6\n    axis: x\n    k: 5.0e5\n", LHD_EPARSE,
+       "variant.yaml:20:5: error: a rolling tyre replaces the x spring-damper: remove kx and cx "
+       "(key connections[0].rolling)"},
+      {"    kz: 1.0e6\n", "    kz: 1.0e6\n    maxwell: [{direction: y, k: 1.0e5, c: 1.0e3}]\n",
+       LHD_EPARSE,
+       "variant.yaml:19:5: error: a rolling tyre replaces the y spring-damper: remove the "
+       "maxwell branch in y (key connections[0].rolling)"},
+      {"rolling: {kx: 1.6e6, ky: {value: 1.4e6, source: carcass test}, c_kappa: 16, "
+       "c_alpha: 6, source: TMeasy estimate}",
+       "rolling: true", LHD_EPARSE,
+       "variant.yaml:18:14: error: expected a mapping, found a scalar (key connections[0].rolling)"},
+      /* seat */
+      {"yaw_deg: -90", "yaw_deg: left", LHD_EPARSE,
+       "variant.yaml:35:48: error: expected a number, found 'left' (key seat.yaw_deg)"},
+      {"yaw_deg: -90", "yaw_deg: -.inf", LHD_EPARSE,
+       "variant.yaml:35:48: error: non-finite number '-.inf' (key seat.yaw_deg)"},
+      {"yaw_deg: -90", "yaw: -90", LHD_EPARSE,
+       "variant.yaml:35:39: error: unknown key 'yaw' (expected one of: body, point, yaw_deg, "
+       "source) (key seat)"},
+      /* operating forces */
+      {"  - name: bucket\n", "  - name: traction\n", LHD_EPARSE,
+       "variant.yaml:44:11: error: duplicate name 'traction' in operating_forces "
+       "(key operating_forces[1].name)"},
+      {"    body: frame\n    point: [3", "    body: road\n    point: [3", LHD_EPARSE,
+       "variant.yaml:45:11: error: an operating force acts on a body, not on 'road' "
+       "(key operating_forces[1].body)"},
+      {"    body: frame\n    point: [0", "    body: ground\n    point: [0", LHD_EPARSE,
+       "variant.yaml:38:11: error: an operating force acts on a body, not on 'ground' "
+       "(key operating_forces[0].body)"},
+      {"    body: frame\n    point: [3", "    body: chassis\n    point: [3", LHD_EPARSE,
+       "variant.yaml:45:11: error: operating force on unknown body 'chassis' "
+       "(key operating_forces[1].body)"},
+      {"direction: z\n    rms", "direction: rx\n    rms", LHD_EPARSE,
+       "variant.yaml:47:16: error: direction must be x, y or z, found 'rx' "
+       "(key operating_forces[1].direction)"},
+      {"direction: z\n    rms", "direction: up\n    rms", LHD_EPARSE,
+       "variant.yaml:47:16: error: direction must be x, y or z, found 'up'"},
+      {"    direction: x\n", "", LHD_EPARSE,
+       "variant.yaml:37:5: error: missing key 'direction' (key operating_forces[0])"},
+      {"    point: [0, 0, 0.5]\n", "", LHD_EPARSE,
+       "variant.yaml:37:5: error: missing key 'point' (key operating_forces[0])"},
+      {"    rms: {value: 4000, source: calibrated}\n", "", LHD_EPARSE,
+       "variant.yaml:37:5: error: missing key 'rms' (key operating_forces[0])"},
+      {"rms: 0\n", "rms: -1\n", LHD_EPARSE,
+       "variant.yaml:48:10: error: must not be negative, found -1 (key operating_forces[1].rms)"},
+      {"    centre_hz: 1.5\n", "", LHD_EPARSE,
+       "variant.yaml:37:5: error: missing key 'centre_hz' (key operating_forces[0])"},
+      {"centre_hz: 4\n", "centre_hz: 0\n", LHD_EPARSE,
+       "variant.yaml:49:16: error: must be positive, found 0 (key operating_forces[1].centre_hz)"},
+      {"damping_ratio: 0.3", "damping_ratio: 0", LHD_EPARSE,
+       "variant.yaml:50:20: error: must be positive, found 0 (key operating_forces[1].damping_ratio)"},
+      {"damping_ratio: 0.3", "damping_ratio: {value: -0.3, source: x}", LHD_EPARSE,
+       "variant.yaml:50:5: error: must be positive, found -0.3 (key operating_forces[1].damping_ratio)"},
+      {"rms: 0\n", "rsm: 0\n", LHD_EPARSE,
+       "variant.yaml:48:5: error: unknown key 'rsm' (expected one of: name, body, point, "
+       "direction, rms, centre_hz, damping_ratio, source) (key operating_forces[1])"},
+      {"name: t2\n", "name: t2\n", LHD_OK, ""}, /* sanity: the unedited file is valid */
+  };
+  int failures = 0;
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    char msg[1024] = "";
+    int status = load_edit(ext, cases[i].from, cases[i].to, msg, sizeof msg);
+    if (status != cases[i].status || !strstr(msg, cases[i].expect)) {
+      print_error("case %zu: status %d, message '%s'\n  expected '%s'\n", i, status, msg,
+                  cases[i].expect);
+      failures++;
+    }
+  }
+  assert_int_equal(failures, 0);
+  /* an empty list and a list of the wrong type at the top level */
+  char msg[1024];
+  assert_int_equal(load_variant("connections:\n", "operating_forces: []\nconnections:\n", msg,
+                                sizeof msg),
+                   LHD_EPARSE);
+  assert_non_null(strstr(msg, "variant.yaml:8:1: error: 'operating_forces' is empty "
+                              "(key operating_forces)"));
+  assert_int_equal(load_variant("connections:\n", "operating_forces: {name: a}\nconnections:\n",
+                                msg, sizeof msg),
+                   LHD_EPARSE);
+  assert_non_null(strstr(msg, "variant.yaml:8:1: error: expected a sequence, found a mapping "
+                              "(key operating_forces)"));
+  /* the scalar k/c form still needs its axis when a maxwell branch defaults to it */
+  assert_int_equal(load_variant("    axis: z\n    k: 1.0e5\n    c: 2000\n",
+                                "    maxwell: [{k: 1.0e5, c: 2000}]\n", msg, sizeof msg),
+                   LHD_EPARSE);
+  assert_non_null(strstr(msg, "variant.yaml:18:16: error: missing key 'direction' (the "
+                              "connection has no 'axis' to default to) "
+                              "(key connections[1].maxwell[0])"));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_valid_file),
       cmocka_unit_test(test_errors),
       cmocka_unit_test(test_payload_and_seat),
+      cmocka_unit_test(test_extended_file),
+      cmocka_unit_test(test_extended_errors),
   };
   if (enter_scratch_dir()) return 1;
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -13,41 +13,71 @@
 #include "lhd_json.h"
 #include "lhd_model.h"
 #include "lhd_modes.h"
+#include "lhd_state_space.h"
 #include "lhd_vehicle_file.h"
 
 enum format { FORMAT_TABLE, FORMAT_CSV, FORMAT_JSON };
 
 static const char usage_text[] =
-    "usage: lhdopt modes VEHICLE.yaml [--load-case NAME] [--format table|csv|json]\n"
-    "                    [--export DIR]\n\n"
-    "Undamped natural frequencies (K phi = w^2 M phi), damped frequencies and damping ratios\n"
-    "(state-space eigenvalues), kinetic-energy share per body, strain-energy share per\n"
-    "connection and the static equilibrium (connection loads and deflections under gravity).\n\n"
+    "usage: lhdopt modes VEHICLE.yaml [--load-case NAME] [--speed KMH]\n"
+    "                    [--format table|csv|json] [--export DIR]\n\n"
+    "Undamped natural frequencies (K phi = w^2 M phi, series branches locked), damped\n"
+    "frequencies and damping ratios (state-space eigenvalues at the speed), relaxation poles\n"
+    "(real eigenvalues: time constants), kinetic-energy share per body, strain-energy share\n"
+    "per connection and the static equilibrium (connection loads and deflections under gravity).\n\n"
     "  --load-case NAME  load case of the vehicle file (default: the first)\n"
+    "  --speed KMH       speed for rolling tyres' slip dampers (default 10 km/h)\n"
     "  --format F        table (default), csv (mode,freq_hz,damped_freq_hz,damping_ratio,\n"
-    "                    dominant_body, then ke_share_<body>) or json\n"
+    "                    dominant_body, then ke_share_<body>, overdamped,\n"
+    "                    series_strain_share) or json\n"
     "  --export DIR      also write M.csv K.csv C.csv (dense, DOF order), dofs.csv,\n"
     "                    point_maps.csv (seat and road contacts: DOFs -> x/y/z displacement),\n"
-    "                    Bk.csv Bc.csv (road displacement/velocity -> generalized force)\n"
-    "                    and gravity.csv\n\n"
+    "                    Bk.csv Bc.csv (road displacement/velocity -> generalized force),\n"
+    "                    Bf.csv (operating forces), gravity.csv, series.csv and the\n"
+    "                    first-order form at the speed: states.csv, A.csv, B_road.csv,\n"
+    "                    B_rate.csv, B_force.csv, pos_basis.csv (docs/vehicle-format.md)\n\n"
     "VEHICLE may name a bundled file (quarter-car.yaml, seed-6dof.yaml, r1700g.yaml).\n";
 
 #define MAX_BANDS 16
 
+/* 1 when some element of the model depends on the speed (a rolling tyre's slip damper). */
+static int speed_dependent(const lhd_model *model) {
+  for (size_t m = 0; m < model->n_series; m++)
+    if (model->series[m].c_speed > 0.0) return 1;
+  return 0;
+}
+
 static void print_table(const lhd_vehicle *veh, const lhd_model *model, const lhd_modes *modes) {
-  printf("vehicle %s, load case %s: %zu DOFs\n\n", veh->name,
+  printf("vehicle %s, load case %s: %zu DOFs", veh->name,
          veh->load_cases[model->load_case].name, model->n);
-  printf("%4s %10s %10s %8s  %-14s %6s  %s\n", "mode", "freq_Hz", "damped_Hz", "zeta",
-         "dominant_body", "KE_%", "frequency bands");
+  if (speed_dependent(model)) printf(", damped modes at %.4g km/h", 3.6 * modes->speed_m_s);
+  printf("\n\n");
+  printf("%4s %10s %10s %8s  %-14s %6s %8s  %s\n", "mode", "freq_Hz", "damped_Hz", "zeta",
+         "dominant_body", "KE_%", "series_%", "frequency bands");
   for (size_t j = 0; j < modes->n; j++) {
     const char *labels[MAX_BANDS];
     size_t nl = lhd_freq_bands_classify(modes->freq_hz[j], labels, MAX_BANDS);
     int b = modes->dominant_body[j];
-    printf("%4zu %10.4f %10.4f %8.4f  %-14s %6.1f  ", j + 1, modes->freq_hz[j],
-           modes->damped_freq_hz[j], modes->damping_ratio[j], model->bodies[b].name,
-           100.0 * modes->kinetic_share[j * modes->n_bodies + (size_t)b]);
+    char damped[16];
+    if (modes->overdamped[j]) snprintf(damped, sizeof damped, "overdamped");
+    else snprintf(damped, sizeof damped, "%.4f", modes->damped_freq_hz[j]);
+    printf("%4zu %10.4f %10s %8.4f  %-14s %6.1f %8.1f  ", j + 1, modes->freq_hz[j], damped,
+           modes->damping_ratio[j], model->bodies[b].name,
+           100.0 * modes->kinetic_share[j * modes->n_bodies + (size_t)b],
+           100.0 * modes->series_share[j]);
     for (size_t l = 0; l < nl && l < MAX_BANDS; l++) printf("%s%s", l ? "; " : "", labels[l]);
     printf("\n");
+  }
+  if (modes->n_relax) {
+    printf("\nrelaxation poles (real eigenvalues):\n");
+    printf("  %4s %14s %12s  %-14s %s\n", "pole", "time_const_s", "rate_1_per_s", "moving_body",
+           "series_spring");
+    for (size_t r = 0; r < modes->n_relax; r++) {
+      int b = modes->relax_body[r], c = modes->relax_connection[r];
+      printf("  %4zu %14.6g %12.6g  %-14s %s\n", r + 1, modes->relax_time_s[r],
+             1.0 / modes->relax_time_s[r], b >= 0 ? model->bodies[b].name : "-",
+             c >= 0 ? veh->connections[c].name : "-");
+    }
   }
   printf("\nstatic equilibrium (gravity %.5g m/s^2):\n", veh->gravity_m_per_s2);
   printf("  %-16s %14s %14s %14s\n", "connection", "Fz_N", "Fz_kg", "deflection_mm");
@@ -62,7 +92,7 @@ static void print_table(const lhd_vehicle *veh, const lhd_model *model, const lh
 static void print_csv(const lhd_model *model, const lhd_modes *modes) {
   fputs("mode,freq_hz,damped_freq_hz,damping_ratio,dominant_body", stdout);
   for (size_t i = 0; i < model->n_bodies; i++) printf(",ke_share_%s", model->bodies[i].name);
-  fputc('\n', stdout);
+  fputs(",overdamped,series_strain_share\n", stdout);
   for (size_t j = 0; j < modes->n; j++) {
     printf("%zu", j + 1);
     lhd_csv_number(stdout, modes->freq_hz[j], 0);
@@ -71,6 +101,8 @@ static void print_csv(const lhd_model *model, const lhd_modes *modes) {
     lhd_csv_text(stdout, model->bodies[modes->dominant_body[j]].name, 0);
     for (size_t i = 0; i < model->n_bodies; i++)
       lhd_csv_number(stdout, modes->kinetic_share[j * model->n_bodies + i], 0);
+    printf(",%d", modes->overdamped[j]);
+    lhd_csv_number(stdout, modes->series_share[j], 0);
     fputc('\n', stdout);
   }
 }
@@ -84,6 +116,8 @@ static int print_json(const lhd_vehicle *veh, const lhd_model *model, const lhd_
   lhd_json_string(&json, veh->name);
   lhd_json_key(&json, "load_case");
   lhd_json_string(&json, veh->load_cases[model->load_case].name);
+  lhd_json_key(&json, "speed_kmh");
+  lhd_json_number(&json, 3.6 * modes->speed_m_s);
   lhd_json_key(&json, "dofs");
   lhd_json_array_begin(&json);
   for (size_t j = 0; j < model->n; j++) {
@@ -103,6 +137,10 @@ static int print_json(const lhd_vehicle *veh, const lhd_model *model, const lhd_
     lhd_json_number(&json, modes->damped_freq_hz[j]);
     lhd_json_key(&json, "damping_ratio");
     lhd_json_number(&json, modes->damping_ratio[j]);
+    lhd_json_key(&json, "overdamped");
+    lhd_json_bool(&json, modes->overdamped[j]);
+    lhd_json_key(&json, "series_strain_share");
+    lhd_json_number(&json, modes->series_share[j]);
     lhd_json_key(&json, "dominant_body");
     lhd_json_string(&json, model->bodies[modes->dominant_body[j]].name);
     lhd_json_key(&json, "kinetic_energy_share");
@@ -133,6 +171,22 @@ static int print_json(const lhd_vehicle *veh, const lhd_model *model, const lhd_
     lhd_json_array_begin(&json);
     for (size_t l = 0; l < nl && l < MAX_BANDS; l++) lhd_json_string(&json, labels[l]);
     lhd_json_array_end(&json);
+    lhd_json_object_end(&json);
+  }
+  lhd_json_array_end(&json);
+  lhd_json_key(&json, "relaxation_poles");
+  lhd_json_array_begin(&json);
+  for (size_t r = 0; r < modes->n_relax; r++) {
+    int b = modes->relax_body[r], c = modes->relax_connection[r];
+    lhd_json_object_begin(&json);
+    lhd_json_key(&json, "time_constant_s");
+    lhd_json_number(&json, modes->relax_time_s[r]);
+    lhd_json_key(&json, "moving_body");
+    if (b >= 0) lhd_json_string(&json, model->bodies[b].name);
+    else lhd_json_null(&json);
+    lhd_json_key(&json, "series_spring");
+    if (c >= 0) lhd_json_string(&json, veh->connections[c].name);
+    else lhd_json_null(&json);
     lhd_json_object_end(&json);
   }
   lhd_json_array_end(&json);
@@ -212,7 +266,78 @@ static int write_dofs(const char *path, const lhd_model *model) {
   return lhd_atomic_file_commit(file);
 }
 
-static int export_model(const char *dir, const lhd_vehicle *veh, const lhd_model *model) {
+/* series.csv: one row per series branch. */
+static int write_series(const char *path, const lhd_vehicle *veh, const lhd_model *model) {
+  lhd_atomic_file *file;
+  int status = lhd_atomic_file_open(path, &file);
+  if (status) return status;
+  FILE *out = lhd_atomic_file_stream(file);
+  fputs("state,connection,direction,road_contact,k_N_per_m,c_N_s_per_m,c_speed_N\n", out);
+  for (size_t m = 0; m < model->n_series; m++) {
+    const lhd_model_series *br = &model->series[m];
+    fprintf(out, "%zu", model->n_pos + model->n + m + 1);
+    lhd_csv_text(out, veh->connections[br->connection].name, 0);
+    lhd_csv_text(out, lhd_dof_name(br->direction), 0);
+    fprintf(out, ",%d", br->contact >= 0 ? br->contact + 1 : 0);
+    lhd_csv_number(out, br->k, 0);
+    lhd_csv_number(out, br->c, 0);
+    lhd_csv_number(out, br->c_speed, 0);
+    fputc('\n', out);
+  }
+  return lhd_atomic_file_commit(file);
+}
+
+/* states.csv: the first-order form's state order. */
+static int write_states(const char *path, const lhd_vehicle *veh, const lhd_model *model) {
+  lhd_atomic_file *file;
+  char label[2 * LHD_NAME_MAX];
+  int status = lhd_atomic_file_open(path, &file);
+  if (status) return status;
+  FILE *out = lhd_atomic_file_stream(file);
+  fputs("index,kind,name,unit\n", out);
+  size_t k = 1;
+  for (size_t i = 0; i < model->n_pos; i++, k++)
+    fprintf(out, "%zu,position,p%zu (pos_basis column %zu),m or rad\n", k, i + 1, i + 1);
+  for (size_t j = 0; j < model->n; j++, k++) {
+    lhd_model_dof_label(model, j, label, sizeof label);
+    fprintf(out, "%zu,velocity,%s,%s/s\n", k, label, lhd_dof_unit(model->dof_kind[j]));
+  }
+  for (size_t m = 0; m < model->n_series; m++, k++)
+    fprintf(out, "%zu,series_deflection,%s.%s,%s\n", k,
+            veh->connections[model->series[m].connection].name,
+            lhd_dof_name(model->series[m].direction), lhd_dof_unit(model->series[m].direction));
+  return lhd_atomic_file_commit(file);
+}
+
+/* The first-order form at `speed` (lhd_state_space.h). */
+static int export_state_space(const char *dir, const lhd_vehicle *veh, const lhd_model *model,
+                              double speed, char *path, size_t path_size) {
+  lhd_state_space ss;
+  int status = lhd_state_space_build(model, speed, &ss);
+  size_t N = ss.n_state;
+  if (status) return status;
+  status = cli_write_matrix_csv(cli_join_path(path, path_size, dir, "A.csv"), ss.A, N, N);
+  if (!status && model->n_contacts)
+    status = cli_write_matrix_csv(cli_join_path(path, path_size, dir, "B_road.csv"), ss.B_road,
+                                  N, model->n_contacts);
+  if (!status && model->n_contacts)
+    status = cli_write_matrix_csv(cli_join_path(path, path_size, dir, "B_rate.csv"), ss.B_rate,
+                                  N, model->n_contacts);
+  if (!status && model->n_forces)
+    status = cli_write_matrix_csv(cli_join_path(path, path_size, dir, "B_force.csv"),
+                                  ss.B_force, N, model->n_forces);
+  if (!status)
+    status = cli_write_matrix_csv(cli_join_path(path, path_size, dir, "pos_basis.csv"),
+                                  model->pos_basis, model->n, model->n_pos);
+  if (!status) status = write_states(cli_join_path(path, path_size, dir, "states.csv"), veh, model);
+  if (!status && model->n_series)
+    status = write_series(cli_join_path(path, path_size, dir, "series.csv"), veh, model);
+  lhd_state_space_free(&ss);
+  return status;
+}
+
+static int export_model(const char *dir, const lhd_vehicle *veh, const lhd_model *model,
+                        double speed) {
   char path[4096];
   size_t n = model->n;
   int status = lhd_make_directory(dir);
@@ -232,6 +357,10 @@ static int export_model(const char *dir, const lhd_vehicle *veh, const lhd_model
   if (!status) status = write_dofs(cli_join_path(path, sizeof path, dir, "dofs.csv"), model);
   if (!status)
     status = write_point_maps(cli_join_path(path, sizeof path, dir, "point_maps.csv"), veh, model);
+  if (!status && model->n_forces)
+    status = cli_write_matrix_csv(cli_join_path(path, sizeof path, dir, "Bf.csv"), model->Bf, n,
+                                  model->n_forces);
+  if (!status) status = export_state_space(dir, veh, model, speed, path, sizeof path);
   if (status) cli_error("modes: cannot write %s: %s", path, lhd_strerror(status));
   return status;
 }
@@ -239,6 +368,7 @@ static int export_model(const char *dir, const lhd_vehicle *veh, const lhd_model
 int lhd_cmd_modes(int argc, char **argv) {
   const char *vehicle_path = NULL, *load_case = NULL, *export_dir = NULL;
   enum format format = FORMAT_TABLE;
+  double speed = LHD_MODES_DEFAULT_SPEED_M_S;
   for (int i = 1; i < argc; i++) {
     int missing = 0;
     const char *value;
@@ -247,6 +377,14 @@ int lhd_cmd_modes(int argc, char **argv) {
       return LHD_EXIT_OK;
     } else if ((value = cli_option(argc, argv, &i, "--load-case", &missing))) {
       load_case = value;
+    } else if ((value = cli_option(argc, argv, &i, "--speed", &missing))) {
+      char *end;
+      double kmh = strtod(value, &end);
+      if (*end || !(kmh > 0.0) || kmh > 1000.0) {
+        cli_error("modes: --speed must be a positive speed in km/h, found '%s'", value);
+        return LHD_EXIT_USAGE;
+      }
+      speed = kmh / 3.6;
     } else if ((value = cli_option(argc, argv, &i, "--export", &missing))) {
       export_dir = value;
     } else if ((value = cli_option(argc, argv, &i, "--format", &missing))) {
@@ -287,14 +425,14 @@ int lhd_cmd_modes(int argc, char **argv) {
     lhd_vehicle_free(&veh);
     return LHD_EXIT_FAILURE;
   }
-  status = lhd_modes_compute(&model, &modes, message, sizeof message);
+  status = lhd_modes_compute_at(&model, speed, &modes, message, sizeof message);
   if (status) {
     cli_error("modes: %s: %s", vehicle_path, message);
     lhd_model_free(&model);
     lhd_vehicle_free(&veh);
     return LHD_EXIT_FAILURE;
   }
-  if (export_dir) status = export_model(export_dir, &veh, &model);
+  if (export_dir) status = export_model(export_dir, &veh, &model, speed);
   if (!status) {
     if (format == FORMAT_TABLE) print_table(&veh, &model, &modes);
     else if (format == FORMAT_CSV) print_csv(&model, &modes);

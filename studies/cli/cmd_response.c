@@ -71,7 +71,8 @@ static int write_psd_csv(FILE *out, const lhd_study *st, const lhd_ensemble_resu
     const lhd_scenario *sc = &st->ensemble.scenarios[s];
     lhd_model model;
     int status = lhd_model_assemble(&st->vehicle, sc->load_case, &model, NULL, 0);
-    lhd_response_input in = {.speed_m_s = sc->speed_m_s, .road = &sc->road};
+    lhd_response_input in = {.speed_m_s = sc->speed_m_s, .road = &sc->road,
+                             .force_scale = sc->force_scale};
     if (!status) status = lhd_response_psd(&st->vehicle, &model, &in, freq, PSD_POINTS, psd);
     lhd_model_free(&model);
     if (status) return status;
@@ -260,7 +261,8 @@ static int body_table_compute(const lhd_study *st, const lhd_ensemble_result *r,
     const lhd_scenario *sc = &st->ensemble.scenarios[s];
     lhd_model m;
     int status = r->status[s] ? r->status[s] : lhd_model_assemble(v, sc->load_case, &m, NULL, 0);
-    lhd_response_input in = {.speed_m_s = sc->speed_m_s, .road = &sc->road};
+    lhd_response_input in = {.speed_m_s = sc->speed_m_s, .road = &sc->road,
+                             .force_scale = sc->force_scale};
     for (size_t b = 0; b < np && !status; b++) {
       double *row = t->values + (s * np + b) * 9;
       int body = b < v->n_bodies ? (int)b : v->seat_body;

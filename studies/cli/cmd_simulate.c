@@ -1,6 +1,6 @@
 /* lhdopt simulate - time-domain run (SUNDIALS CVODE) of one scenario of a study: synthesized
- * ISO 8608 road, bucket loading impacts, seat end-stops, tyre lift-off; ISO 2631-1 metrics of
- * the 500 Hz seat-pad output (docs/simulation.md). */
+ * ISO 8608 road and operating forces, bucket loading impacts, seat end-stops, tyre lift-off;
+ * ISO 2631-1 metrics of the 500 Hz seat-pad output (docs/simulation.md). */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <math.h>
@@ -28,14 +28,17 @@ static const char usage_text[] =
     "usage: lhdopt simulate STUDY.yaml --scenario NAME [--duration S] [--seed N] [--out DIR]\n\n"
     "Time-domain simulation (SUNDIALS CVODE, BDF) of one scenario of the study: the vehicle in\n"
     "the scenario's load case driving over a synthesized ISO 8608 road (seeded; same track\n"
-    "coherence and wheelbase delay as `lhdopt response`), with bucket loading impacts,\n"
-    "seat end-stops, tyre lift-off and optional seat friction as the study's `simulation:`\n"
-    "section sets them (defaults without it: docs/simulation.md). The seat-pad acceleration\n"
-    "is sampled at 500 Hz and evaluated like a measured log (ISO 2631-1: x, y Wd, z Wk;\n"
-    "r.m.s., peak, crest factor, VDV, MTVV), with end-stop impacts and the minimum tyre load.\n\n"
+    "coherence and wheelbase delay as `lhdopt response`) at the scenario's speed (it sets the\n"
+    "rolling tyres' slip dampers), with the vehicle's operating forces (synthesized from their\n"
+    "spectra, same seed), bucket loading impacts, seat end-stops, tyre lift-off and optional\n"
+    "seat friction as the study's `simulation:` section sets them (defaults without it:\n"
+    "docs/simulation.md). The seat-pad acceleration is sampled at 500 Hz and evaluated like a\n"
+    "measured log (ISO 2631-1: x, y Wd, z Wk; r.m.s., peak, crest factor, VDV, MTVV), with\n"
+    "end-stop impacts and the minimum tyre load.\n\n"
     "  --scenario NAME  the scenario to run (required)\n"
     "  --duration S     simulated time, s (default: simulation.duration, else 60)\n"
-    "  --seed N         road seed, 0 <= N <= 2^53 (default: simulation.seed, else 1)\n"
+    "  --seed N         road and operating-force seed, 0 <= N <= 2^53 (default:\n"
+    "                   simulation.seed, else 1)\n"
     "  --out DIR        write DIR/timeseries.csv (t_s, seat ax/ay/az_m_per_s2, end-stop travel\n"
     "                   and force, tyre loads) and DIR/metrics.json\n\n"
     "STUDY may name a bundled study (default.yaml). Accelerations exclude gravity. Progress\n"
@@ -426,6 +429,10 @@ static int prepare(const options *o, run *r) {
   c->n_friction = r->spec.n_friction;
   c->bucket = r->has_bucket ? &r->bucket : NULL;
   c->tyre_lift_off = r->spec.tyre_lift_off;
+  c->speed_m_s = r->sc->speed_m_s;
+  c->operating_forces = true;
+  c->force_seed = r->seed;
+  c->force_scale = r->sc->force_scale;
   c->rtol = r->spec.rtol;
   c->atol = r->spec.atol;
   c->on_sample = on_sample;

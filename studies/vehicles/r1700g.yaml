@@ -53,45 +53,38 @@ connections:
     a: frame
     b: road
     point: {value: [0, 0.99, 0], source: "track 1.98 m estimated: overall tyre width 2.65 m minus one 0.67 m tyre (r1700g.csv)"}
-    kz: {value: 1.5e6, source: "assumed 26.5R25 OTR radial tyre, 1.5 MN/m (large OTR tyres 1-2.5 MN/m, DESIGN.md 3.2)"}
-    cz: {value: 5000, source: "assumed tyre damping ratio about 0.05"}
-    kx: {value: 0.8e6, source: "assumed longitudinal contact stiffness about half the vertical"}
-    cx: 3000
-    ky: {value: 0.6e6, source: "assumed lateral stiffness 0.4 of the vertical"}
-    cy: 3000
+    kz: {value: 1.5e6, source: "assumed 26.5R25 OTR radial tyre at the empty corner load (about 9.6 t); TMeasy's rule (design load at 16 % of section height) gives 2.0 MN/m for the loaded front tyre (181 kN over 16 % of a 0.56 m section); radial OTR tyres stiffen with load"}
+    cz: {value: 12000, source: "5 % of critical on the empty corner mass 38500/4 = 9625 kg: 0.05 x 2 sqrt(kz m) (large OTR tyres 5-10 %)"}
+    # rolling tyre: carcass springs in series with slip dampers C/v, C = coefficient x static load
+    rolling:
+      kx: {value: 1.35e+06, source: "carcass 0.9 kz (TMeasy truck-tyre pattern: Rill, as in Project Chrono ChTMeasyTire::GuessTruck80Par)"}
+      ky: {value: 1.2e+06, source: "carcass 0.8 kz (same pattern)"}
+      c_kappa: {value: 16, source: "longitudinal slip stiffness 17.7 Fz at the nominal load pn and 13.8 Fz at 2 pn (TMeasy truck pattern); 16 for these tyres between pn and 2 pn"}
+      c_alpha: {value: 5.8, source: "cornering stiffness 5.9 Fz per rad at pn and 5.5 Fz at 2 pn (TMeasy truck pattern)"}
   - name: tyre_fr
     param: tyre
     a: frame
     b: road
     point: [0, -0.99, 0]
     kz: 1.5e6
-    cz: 5000
-    kx: 0.8e6
-    cx: 3000
-    ky: 0.6e6
-    cy: 3000
+    cz: 12000
+    rolling: {kx: 1.35e+06, ky: 1.2e+06, c_kappa: 16, c_alpha: 5.8}
   - name: tyre_rl
     param: tyre
     a: rear_axle
     b: road
     point: [-3.68, 0.99, 0]
     kz: 1.5e6
-    cz: 5000
-    kx: 0.8e6
-    cx: 3000
-    ky: 0.6e6
-    cy: 3000
+    cz: 12000
+    rolling: {kx: 1.35e+06, ky: 1.2e+06, c_kappa: 16, c_alpha: 5.8}
   - name: tyre_rr
     param: tyre
     a: rear_axle
     b: road
     point: [-3.68, -0.99, 0]
     kz: 1.5e6
-    cz: 5000
-    kx: 0.8e6
-    cx: 3000
-    ky: 0.6e6
-    cy: 3000
+    cz: 12000
+    rolling: {kx: 1.35e+06, ky: 1.2e+06, c_kappa: 16, c_alpha: 5.8}
   - name: cab_mount_fl
     param: cab_mount
     a: cab
@@ -164,3 +157,29 @@ load_cases:
 seat:
   body: seat
   point: {value: [-2.4, 0.55, 1.75], source: "seat pad, where ISO 2631-1 places the seat accelerometer"}
+
+# Operating forces beside the road (docs/vehicle-format.md). Shapes are assumptions; the r.m.s.
+# intensities are calibrated on the seat vibration of Eger et al.'s seven LHDs with this model
+# (docs/validation-eger.md); rms: named parameters <name>.rms_force.
+operating_forces:
+  - name: traction
+    body: frame
+    point: {value: [0, 0, 0], source: "front axle ground contact: the driven wheels' longitudinal force fluctuation (throttle and brake modulation, torque-converter surge, wheel spin on a wet floor) acts at the contact patches"}
+    direction: x
+    rms: {value: 8140, source: "calibrated with this model on the seat vibration of the seven LHDs of Eger et al. (2008): road on their awz (Gd(n0) 7.0e-4 m^3), then this force and the other on awx and awy, loaded haul at 10 km/h (studies/validation/eger_loo.py, docs/validation-eger.md)"}
+    centre_hz: {value: 1.5, source: "assumed: operator throttle/brake modulation and driveline surge, 0.5-5 Hz"}
+    damping_ratio: {value: 0.7, source: "assumed broad band (half-power band about 0.6-3.5 Hz)"}
+  - name: lateral
+    body: frame
+    point: {value: [0, 0, 0], source: "front axle ground contact: lateral tyre force fluctuation from steering corrections and the articulation's snaking in a drift"}
+    direction: y
+    rms: {value: 16700, source: "calibrated with this model on the seat vibration of the seven LHDs of Eger et al. (2008): road on their awz (Gd(n0) 7.0e-4 m^3), then this force and the other on awx and awy, loaded haul at 10 km/h (studies/validation/eger_loo.py, docs/validation-eger.md)"}
+    centre_hz: {value: 1.0, source: "assumed: steering corrections and articulation snaking, 0.3-3 Hz"}
+    damping_ratio: {value: 0.7, source: "assumed broad band"}
+  - name: bucket
+    body: frame
+    point: {value: [3.47, 0, 0.5], source: "bucket cutting edge in the carry position (reach, r1700g.csv)"}
+    direction: x
+    rms: {value: 0, source: "off: the wheel forces above were calibrated on means over whole load-haul-dump cycles, digging included, so a bucket force would count the digging twice; give it (about 5-10 % of the 170 kN breakout force is a plausible fluctuation) with a digging-phase measurement and switch it on in draw-point scenarios only (scenario operating_forces: {bucket: 1}, others 0)"}
+    centre_hz: {value: 2.0, source: "assumed: crowd/dig force fluctuation, 0.7-6 Hz"}
+    damping_ratio: {value: 0.7, source: "assumed broad band"}

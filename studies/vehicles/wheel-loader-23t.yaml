@@ -83,44 +83,37 @@ connections:
     b: road
     point: {value: [0, 1.115, 0], source: "tread 2.23 m (public class value)"}
     kz: {value: 1.0e6, source: "assumed 26.5R25 L3 loader tyre at loader inflation, 1.0 MN/m (lower end of the 1-2.5 MN/m of large OTR tyres, DESIGN.md 3.2)"}
-    cz: {value: 3000, source: "assumed tyre damping ratio about 0.04 on the wheel mass"}
-    kx: {value: 0.5e6, source: "assumed longitudinal carcass stiffness half the vertical"}
-    cx: 2000
-    ky: {value: 0.4e6, source: "assumed lateral carcass stiffness 0.4 of the vertical"}
-    cy: 2000
+    cz: {value: 7600, source: "5 % of critical on the empty corner mass 23000/4 = 5750 kg: 0.05 x 2 sqrt(kz m) (large OTR tyres 5-10 %)"}
+    # rolling tyre: carcass springs in series with slip dampers C/v, C = coefficient x static load
+    rolling:
+      kx: {value: 9e+05, source: "carcass 0.9 kz (TMeasy truck-tyre pattern: Rill, as in Project Chrono ChTMeasyTire::GuessTruck80Par)"}
+      ky: {value: 8e+05, source: "carcass 0.8 kz (same pattern)"}
+      c_kappa: {value: 16, source: "longitudinal slip stiffness 17.7 Fz at the nominal load pn and 13.8 Fz at 2 pn (TMeasy truck pattern); 16 for these tyres between pn and 2 pn"}
+      c_alpha: {value: 5.8, source: "cornering stiffness 5.9 Fz per rad at pn and 5.5 Fz at 2 pn (TMeasy truck pattern)"}
   - name: tyre_fr
     param: tyre
     a: front_axle
     b: road
     point: [0, -1.115, 0]
     kz: 1.0e6
-    cz: 3000
-    kx: 0.5e6
-    cx: 2000
-    ky: 0.4e6
-    cy: 2000
+    cz: 7600
+    rolling: {kx: 9e+05, ky: 8e+05, c_kappa: 16, c_alpha: 5.8}
   - name: tyre_rl
     param: tyre
     a: rear_axle
     b: road
     point: [-3.45, 1.115, 0]
     kz: 1.0e6
-    cz: 3000
-    kx: 0.5e6
-    cx: 2000
-    ky: 0.4e6
-    cy: 2000
+    cz: 7600
+    rolling: {kx: 9e+05, ky: 8e+05, c_kappa: 16, c_alpha: 5.8}
   - name: tyre_rr
     param: tyre
     a: rear_axle
     b: road
     point: [-3.45, -1.115, 0]
     kz: 1.0e6
-    cz: 3000
-    kx: 0.5e6
-    cx: 2000
-    ky: 0.4e6
-    cy: 2000
+    cz: 7600
+    rolling: {kx: 9e+05, ky: 8e+05, c_kappa: 16, c_alpha: 5.8}
   - name: cab_mount_fl
     param: cab_mount
     a: cab

@@ -35,12 +35,14 @@ expect_grep "$WORK/out" "($done_lines from the journal"
 expect_same "$WORK/resumed/doe.csv" "$WORK/full/doe.csv"
 
 # road uncertainty: one ISO 8608 class is 4x Gd(n0), so a linear model's A(8) doubles per class
+# when the road is its only input (the vehicle's operating forces switched off)
 cat > "$WORK/road.yaml" <<Y
 name: road-factorial
 vehicle: $SRC/studies/vehicles/r1700g.yaml
 ensemble:
   scenarios:
-    - {name: haul, load_case: loaded_tramming, road: C, speed_kmh: 10, hours: 4}
+    - {name: haul, load_case: loaded_tramming, road: C, speed_kmh: 10, hours: 4,
+       operating_forces: {traction: 0, lateral: 0}}
 doe:
   method: factorial
   levels: 3

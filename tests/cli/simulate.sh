@@ -58,10 +58,10 @@ expect_status 0 -- "$LHDOPT" simulate default.yaml --scenario haul_loaded --dura
 if cmp -s "$WORK/o3/timeseries.csv" "$WORK/o1/timeseries.csv"; then
   echo "FAIL: seed 2 gives the same run"; FAILS=$((FAILS + 1)); else PASSES=$((PASSES + 1)); fi
 
-# a simulation section: bucket impacts and a soft seat that hits its stops
+# a simulation section: bucket impacts and a soft, lightly damped seat that hits its stops
 mkdir -p "$WORK/study"
 cp "$SRC/studies/vehicles/r1700g.yaml" "$WORK/study/r1700g.yaml"
-sed -i 's/kz: {value: 15476,/kz: {value: 3000,/' "$WORK/study/r1700g.yaml"
+sed -i 's/kz: {value: 15476,/kz: {value: 3000,/; s/cz: {value: 820,/cz: {value: 150,/' "$WORK/study/r1700g.yaml"
 cat > "$WORK/study/study.yaml" <<'Y'
 name: loading
 vehicle: r1700g.yaml

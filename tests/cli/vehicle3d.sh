@@ -1,5 +1,5 @@
 # End-to-end: the 3-D R1700G model, the wheel loader and the Eger validation study run through
-# the CLI (issue 6). Numbers are checked in tests/test_vehicle3d.c; here: they run, with the
+# the CLI Numbers are checked in tests/test_vehicle3d.c; here: they run, with the
 # documented DOF counts and outputs.
 source "$(dirname "$0")/lib.bash" "$@"
 V=$SRC/studies/vehicles
@@ -18,10 +18,10 @@ for lc in empty loaded; do
 done
 
 expect_status 0 -- "$LHDOPT" response "$SRC/studies/validation-eger.yaml" --out "$WORK/eger"
-expect_grep "$WORK/out" "a2_haul_loaded"
-expect_grep "$WORK/out" "0.9700"
+expect_grep "$WORK/out" "fleet_haul_loaded"
+expect_grep "$WORK/out" "0.7210"
 expect_grep "$WORK/eger/scenarios.csv" "awz_m_per_s2"
 expect_status 0 -- "$LHDOPT" response "$SRC/studies/validation-eger.yaml" --method frequency
-expect_grep "$WORK/out" "0.9700"
+expect_grep "$WORK/out" "0.7210"
 
 finish
