@@ -23,8 +23,10 @@ ensemble:
     - {name: draw_point, load_case: empty, road: D, speed_kmh: 4, hours: 1.0}
 
 # Optimization (lhdopt optimize): the seat suspension (vertical and fore-aft) and the cab mounts
-# of the machine above. The EU A(8) is set by the fore-aft axis (1.4 awx) on this machine, so
-# the seat's fore-aft compliance is a design variable beside its vertical spring and damper.
+# of the machine above. With rolling tyres and the calibrated wheel forces the EU A(8) of this
+# machine is set by the fore-aft axis (1.4 awx; so it is on five of the seven LHDs Eger et al.
+# measured), so the seat's fore-aft isolator is a design variable beside its vertical spring and
+# damper, and the Pareto axis is the isolator's travel (docs/optimization.md).
 design:
   - {param: seat.kz, lower: 4000, upper: 80000, scale: log}        # N/m
   - {param: seat.cz, lower: 100, upper: 8000, scale: log}          # N s/m
@@ -34,7 +36,7 @@ design:
   - {param: cab_mount.cz, lower: 200, upper: 30000, scale: log}    # N s/m, each mount
 objectives:
   - a8                                                  # EU highest-axis daily exposure A(8)
-  - {metric: travel, connection: seat, direction: z, sigma: 3}   # Pareto axis: seat travel
+  - {metric: travel, connection: seat, direction: x, sigma: 3}   # Pareto axis: fore-aft travel
 constraints:
   - {name: seat_travel, type: travel, connection: seat, direction: z, sigma: 3, fraction_of_stroke: 0.5}
   - {name: cab_mount_travel, type: travel, connection: cab_mount, direction: z, sigma: 3, limit: 0.012,
@@ -42,7 +44,6 @@ constraints:
   - {name: seat_fore_aft_travel, type: travel, connection: seat, direction: x, sigma: 3, limit: 0.025,
      source: "assumed +-25 mm travel of a seat fore-aft isolator"}
   - {name: seat_out_of_4_8_hz, type: frequency_band, body: seat, direction: z, lower_hz: 4, upper_hz: 8}
-# Not constrained here: tyre lift-off (type tyre_lift_off). On the draw-point road the loaded
-# machine's rear tyres already exceed 3 sigma of their static load, and neither the seat nor the
-# cab mounts can change that - an axle suspension could (issue 6).
+# Not constrained here: tyre lift-off (type tyre_lift_off) - neither the seat nor the cab mounts
+# change the tyre loads; an axle suspension could (docs/optimization.md).
 optimizer: {algorithm: slsqp, starts: 3, seed: 1, max_evaluations: 400, pareto_points: 15}

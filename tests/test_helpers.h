@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -53,5 +54,15 @@ static inline const char *write_text_file(const char *path, const char *text) {
   fclose(f);
   return path;
 }
+
+#ifdef LHD_RESPONSE_H
+/* Index of the constraint output called `name` (lhd_response_outputs); fails the test if none. */
+static inline size_t output_index(const lhd_output *outs, size_t n, const char *name) {
+  for (size_t i = 0; i < n; i++)
+    if (!strcmp(outs[i].name, name)) return i;
+  fail_msg("no output %s", name);
+  return 0;
+}
+#endif
 
 #endif

@@ -27,13 +27,6 @@ static void load(const char *path, lhd_vehicle *veh) {
   assert_int_equal(status, LHD_OK);
 }
 
-static size_t output_index(const lhd_output *outs, size_t n, const char *name) {
-  for (size_t i = 0; i < n; i++)
-    if (!strcmp(outs[i].name, name)) return i;
-  fail_msg("no output %s", name);
-  return 0;
-}
-
 /* Quarter car on a w = 2 road: road velocity white with intensity W = 2 pi^2 Gd(n0) n0^2 v;
  * body acceleration mean square W [c^2 kt + k^2 (ms + mu)] / (2 c ms^2), suspension travel
  * W (ms + mu) / (2 c). The cut-off n_min is set far below the body mode so that the road is

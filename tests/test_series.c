@@ -28,13 +28,6 @@ static void load_text(const char *file, const char *text, lhd_vehicle *veh) {
   assert_int_equal(status, LHD_OK);
 }
 
-static size_t output_index(const lhd_output *outs, size_t n, const char *name) {
-  for (size_t i = 0; i < n; i++)
-    if (!strcmp(outs[i].name, name)) return i;
-  fail_msg("no output %s", name);
-  return 0;
-}
-
 /* Roots of a cubic a3 s^3 + a2 s^2 + a1 s + a0 by Durand-Kerner iteration (independent of
  * LAPACK). */
 static void cubic_roots(double a3, double a2, double a1, double a0, double complex r[3]) {
