@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""NumPy/SciPy reference of lhdopt's frequency-domain ensemble evaluation (issue 4 benchmark).
+"""NumPy/SciPy reference of lhdopt's frequency-domain ensemble evaluation (the benchmark).
 
     /usr/bin/python3 bench/response_numpy.py DIR [REPEATS]
 
@@ -12,7 +12,7 @@ of REPEATS, default 10, file loading excluded) and prints that time, lhdopt's ti
 Exit status 1 if any difference exceeds 1e-6 relative. Run it through compare_numpy.sh, which
 also sets the glibc malloc tunables that keep NumPy's temporaries from being re-faulted.
 
-Mathematics: DESIGN.md sections 3.4, 3.5 (frequency domain) and 4 (weightings).
+Mathematics: docs/study-format.md (frequency domain) and docs/architecture.md (weightings).
 """
 import csv
 import os
@@ -29,7 +29,7 @@ from scipy.integrate import trapezoid  # noqa: E402
 VEHICLES = ("seed-6dof", "r1700g")
 N0 = 0.1          # ISO 8608 reference spatial frequency, cycles/m
 TOLERANCE = 1e-6  # relative
-# ISO 2631-1 Annex A / ISO 8041-1 parameters (DESIGN.md section 4): f1 f2 f3 f4 Q4 f5 Q5 f6 Q6 K
+# ISO 2631-1 Annex A / ISO 8041-1 parameters (docs/architecture.md): f1 f2 f3 f4 Q4 f5 Q5 f6 Q6 K
 INF = np.inf
 WEIGHTINGS = {
     "Wk": (0.4, 100.0, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91, 1.0),

@@ -80,8 +80,7 @@ int lhd_ensemble_evaluate(const lhd_vehicle *vehicle, const lhd_ensemble *ensemb
     for (size_t o = 0; o < no; o++) r.output_static[s * no + o] = outs[l][o].static_value;
     if (!r.status[s]) {
       memcpy(r.aw_m_s2[s], res.aw_m_s2, sizeof res.aw_m_s2);
-      static const double k[3] = {LHD_WBV_K_HEALTH_X, LHD_WBV_K_HEALTH_Y, LHD_WBV_K_HEALTH_Z};
-      r.av_m_s2[s] = lhd_wbv_vector_sum(res.aw_m_s2, k);
+      r.av_m_s2[s] = lhd_wbv_vector_sum(res.aw_m_s2, lhd_wbv_health_k);
     }
   }
 

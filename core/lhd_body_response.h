@@ -23,6 +23,10 @@
 #include "lhd_response.h"
 #include "lhd_vehicle.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Weighted r.m.s. acceleration (m/s^2) along vehicle x, y, z of point p_m (vehicle frame, m)
  * rigidly attached to model body `body` (any body, including one whose DOFs the rigid
  * connections eliminated). input->weightings as for lhd_response_evaluate.
@@ -41,5 +45,9 @@ int lhd_body_response_band(const lhd_vehicle *vehicle, const lhd_model *model, i
                            const double p_m[3], const lhd_response_input *input, double f_lo_hz,
                            double f_hi_hz, size_t per_decade, double unweighted_rms_m_s2[3],
                            double weighted_rms_m_s2[3]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -1,6 +1,6 @@
 /* lhd_ensemble.h - a working day as an ensemble of scenarios (load case, road, speed, hours),
  * evaluated scenario by scenario (OpenMP across scenarios; results do not depend on the thread
- * count) and aggregated into the daily exposure A(8) (DESIGN.md section 3.4).
+ * count) and aggregated into the daily exposure A(8) (docs/study-format.md).
  */
 #ifndef LHD_ENSEMBLE_H
 #define LHD_ENSEMBLE_H
@@ -11,6 +11,10 @@
 #include "lhd_road.h"
 #include "lhd_vehicle.h"
 #include "lhd_wbv.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 typedef struct {
   char name[LHD_NAME_MAX];
@@ -55,5 +59,9 @@ int lhd_ensemble_evaluate(const lhd_vehicle *vehicle, const lhd_ensemble *ensemb
 
 /* Free a result's arrays and zero it; NULL is a no-op. */
 void lhd_ensemble_result_free(lhd_ensemble_result *result);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -6,6 +6,10 @@
 #ifndef LHD_ERROR_H
 #define LHD_ERROR_H
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* X-macro: symbol, value, message. Values are stable: scripts and bindings may depend on them. */
 #define LHD_ERROR_TABLE(X)                                                              \
   X(LHD_OK, 0, "success")                                                               \
@@ -35,5 +39,9 @@ const char *lhd_strerror(int status);
 
 /* Symbolic name ("LHD_ESINGULAR") of a status code; never NULL. */
 const char *lhd_strerror_name(int status);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -15,6 +15,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
   double lo_hz;       /* lower edge, Hz (inclusive) */
   double hi_hz;       /* upper edge, Hz (inclusive) */
@@ -30,5 +34,9 @@ size_t lhd_freq_bands_classify(double freq_hz, const char **labels, size_t max_l
 
 /* The band table (static storage) and its length in *count (count may be NULL). */
 const lhd_freq_band *lhd_freq_bands_table(size_t *count);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -2,7 +2,7 @@
  * load case: M q'' + C q' + K q + sum_m d_m^T k_m s_m = Bk u + Bc u' + Bf f, with u the vertical
  * road displacement at each road contact, f the operating forces, and s_m the spring deflection
  * of series branch m (c_m (delta_m' - s_m') = k_m s_m, delta_m = d_m q (+ u at a road contact
- * along z); DESIGN.md section 3.1). The first-order form all evaluations use is in
+ * along z); docs/vehicle-format.md). The first-order form all evaluations use is in
  * lhd_state_space.h.
  *
  * Each rigid body contributes its active DOFs about its CG (with the load case's payload merged
@@ -23,6 +23,13 @@
 #include <stddef.h>
 
 #include "lhd_vehicle.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Most road contacts a model may have (work arrays of the response and profile synthesis). */
+#define LHD_MODEL_ROAD_CONTACTS_MAX 64
 
 /* A series spring-damper of the assembled model (a connection's Maxwell branch or a rolling
  * tyre's slip branch). */
@@ -83,7 +90,7 @@ typedef struct {
 
 /* Assemble the model of `vehicle` in load case `load_case` and solve the static equilibrium.
  * On failure a one-line reason is written to why (if not NULL) and *out is untouched.
- * Errors: LHD_EINVAL (bad index or vehicle), LHD_ENOMEM, LHD_ENOTPD (mass matrix not positive
+ * Errors: LHD_EINVAL (bad index or vehicle, more than LHD_MODEL_ROAD_CONTACTS_MAX contacts), LHD_ENOMEM, LHD_ENOTPD (mass matrix not positive
  * definite), LHD_ESINGULAR (a DOF combination has no stiffness: why names the DOF), LHD_ELAPACK. */
 int lhd_model_assemble(const lhd_vehicle *vehicle, size_t load_case, lhd_model *out, char *why,
                        size_t why_size);
@@ -97,5 +104,9 @@ int lhd_model_point_map(const lhd_model *model, int body, const double p_m[3], d
 
 /* "body.dof" label of independent DOF j, written to buf (size >= 2*LHD_NAME_MAX). */
 void lhd_model_dof_label(const lhd_model *model, size_t j, char *buf, size_t size);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -19,6 +19,10 @@
 
 #include "lhd_model.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
   size_t n;                  /* number of modes = model DOFs */
   double *freq_hz;           /* [n] undamped natural frequencies, ascending, Hz */
@@ -62,5 +66,9 @@ int lhd_modes_compute_at(const lhd_model *model, double speed_m_s, lhd_modes *ou
 
 /* Free the arrays of `modes` and zero it; NULL is a no-op. */
 void lhd_modes_free(lhd_modes *modes);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

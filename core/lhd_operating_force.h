@@ -8,6 +8,10 @@
 
 #include "lhd_vehicle.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* One-sided PSD of the force at f_hz, N^2/Hz: 2 q |H(i 2 pi f)|^2, q = rms^2 / (zeta w_c). Its
  * integral over 0 < f < infinity is rms^2. */
 double lhd_operating_force_psd(const lhd_operating_force *force, double f_hz);
@@ -16,5 +20,9 @@ double lhd_operating_force_psd(const lhd_operating_force *force, double f_hz);
  * delta(t - t')): A [2 x 2] column-major, B [2], c [2]. */
 void lhd_operating_force_filter(const lhd_operating_force *force, double A[4], double B[2],
                                 double c[2]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -1,5 +1,5 @@
 /* lhd_profile.h - seeded synthesis of an ISO 8608 road profile as seen by a vehicle's road
- * contacts, for time-domain simulation (DESIGN.md section 3.4, 3.5).
+ * contacts, for time-domain simulation (docs/simulation.md).
  *
  * The profile follows exactly the road model of lhd_road.h, so that a time-domain run can be
  * compared with the frequency-domain and covariance paths of lhd_response.h:
@@ -35,6 +35,10 @@
 #include "lhd_model.h"
 #include "lhd_road.h"
 #include "lhd_vehicle.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 #define LHD_PROFILE_F_MAX_DEFAULT 100.0 /* Hz, highest temporal frequency synthesised */
 #define LHD_PROFILE_PPW_DEFAULT 8.0     /* grid points per shortest wavelength */
@@ -94,5 +98,9 @@ typedef struct {
 
 /* Describe a profile. Errors: LHD_EINVAL (NULL). */
 int lhd_profile_get_info(const lhd_profile *profile, lhd_profile_info *out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

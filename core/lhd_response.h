@@ -2,7 +2,7 @@
  * ISO 2631-1 weighted r.m.s. seat acceleration per axis (x, y: Wd; z: Wk) and the r.m.s. of
  * every constraint output (connection deflections, dynamic tyre loads).
  *
- * Two independent evaluations of the same quantities (DESIGN.md section 3.5):
+ * Two independent evaluations of the same quantities (docs/study-format.md):
  *  - frequency domain: H(w) = (K - w^2 M + i w C)^-1 (Bk + i w Bc) u(w) with the road's cross
  *    spectra (track coherence, wheelbase delay e^{-i w tau}), weighted by |W(f)|^2 and integrated
  *    by the trapezoidal rule on a grid refined around every lightly damped mode and fine enough
@@ -31,6 +31,10 @@
 #include "lhd_model.h"
 #include "lhd_road.h"
 #include "lhd_vehicle.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 enum lhd_response_method { LHD_RESPONSE_COVARIANCE, LHD_RESPONSE_FREQUENCY };
 
@@ -90,5 +94,9 @@ int lhd_response_evaluate(const lhd_vehicle *vehicle, const lhd_model *model,
 int lhd_response_psd(const lhd_vehicle *vehicle, const lhd_model *model,
                      const lhd_response_input *input, const double *freq_hz, size_t n_freq,
                      double *psd);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -6,7 +6,9 @@
  * stationary. At speed v the temporal PSD is G(f) = G(n = f/v) / v.
  *
  * Left and right tracks: coherence gamma(n) = n_c^2 / (n^2 + n_c^2) (gamma = 1 for identical,
- * 0 for independent tracks). With L = S + A and R = S - A, the symmetric part S has PSD
+ * 0 for independent tracks), the ratio of the left/right cross-spectrum to the (equal)
+ * auto-spectra, G_LR = gamma G - not the squared coherence |G_LR|^2 / (G_LL G_RR) of signal
+ * analysis, which is gamma^2. With L = S + A and R = S - A, the symmetric part S has PSD
  * G (1 + gamma) / 2 and the antisymmetric part A has G (1 - gamma) / 2. For w = 2 (ISO 8608's
  * standard waviness) these are rational spectra, so the same road is realised exactly as white
  * noise through a shaping filter for the covariance path. A contact on the centre track sees S (or the single profile when the
@@ -16,9 +18,12 @@
 #ifndef LHD_ROAD_H
 #define LHD_ROAD_H
 
-#include <complex.h>
 #include <stdbool.h>
 #include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 #define LHD_ROAD_N0 0.1            /* ISO 8608 reference wavenumber, cycles/m */
 #define LHD_ROAD_NMIN_DEFAULT 0.01 /* low-wavenumber cut-off, cycles/m */
@@ -64,9 +69,8 @@ typedef struct {
 int lhd_road_filter_build(const lhd_road *road, double speed_m_s, bool two_tracks,
                           lhd_road_filter *out);
 
-/* Complex transfer of the shaping filter from the two unit white noises to [S, A] at f_hz:
- * h[0][k] from noise k to S, h[1][k] to A. Used to check the realisation against the PSD. */
-void lhd_road_filter_response(const lhd_road_filter *filter, double f_hz,
-                              double complex h[2][2]);
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -1,5 +1,5 @@
-/* lhd_simulate.h - time-domain simulation of a vehicle model with SUNDIALS CVODE (DESIGN.md
- * section 3.5, path 3): road input at the contacts, bucket loading impacts, seat end-stops,
+/* lhd_simulate.h - time-domain simulation of a vehicle model with SUNDIALS CVODE (the third
+ * evaluation path, docs/simulation.md): road input at the contacts, bucket loading impacts, seat end-stops,
  * tyre lift-off and smoothed friction; fixed-rate output through the ISO 2631-1 digital
  * weightings and metrics.
  *
@@ -82,6 +82,10 @@
 #include "lhd_model.h"
 #include "lhd_vehicle.h"
 #include "lhd_wbv.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 #define LHD_SIMULATE_RATE_DEFAULT 500.0   /* Hz, a seat-pad logger's rate */
 #define LHD_SIMULATE_RTOL_DEFAULT 1e-6
@@ -244,5 +248,9 @@ int lhd_simulate_get_force_info(const lhd_simulate *sim, size_t force,
  * and why; the samples before it were delivered), LHD_ENUMERIC (a non-finite state),
  * LHD_EINTERRUPTED (a callback asked to stop), LHD_ENOMEM, LHD_EINVAL (NULL). */
 int lhd_simulate_run(lhd_simulate *sim, lhd_simulate_result *result);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -18,6 +18,10 @@
 
 #include "lhd_model.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
   size_t n;          /* model DOFs */
   size_t n_pos;      /* position coordinates, states [0, n_pos) */
@@ -42,5 +46,9 @@ void lhd_state_space_position_row(const lhd_model *model, const lhd_state_space 
 
 /* Free the arrays and zero ss; NULL is a no-op. */
 void lhd_state_space_free(lhd_state_space *ss);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -10,6 +10,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define LHD_NAME_MAX 64
 
 /* Generalized coordinates of a rigid body about its centre of gravity. */
@@ -157,5 +161,9 @@ int lhd_vehicle_param_release(lhd_vehicle *vehicle, const char *name);
 /* Short name of a DOF ("x", "ry", ...) and its unit ("m" or "rad"). */
 const char *lhd_dof_name(int dof);
 const char *lhd_dof_unit(int dof);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

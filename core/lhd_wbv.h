@@ -22,12 +22,19 @@
 
 #include "lhd_weighting.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define LHD_WBV_AXES 3
 
-/* Multiplying factors k: seated health (ISO 2631-1 7.2.3) and seated comfort (8.2.3, seat pan). */
-#define LHD_WBV_K_HEALTH_X 1.4
-#define LHD_WBV_K_HEALTH_Y 1.4
-#define LHD_WBV_K_HEALTH_Z 1.0
+/* The ISO 2631-1 seated-health evaluation of the seat pan, axis by axis (x, y, z): frequency
+ * weightings Wd, Wd, Wk (enum lhd_weighting values; Table 1) and multiplying factors k 1.4, 1.4,
+ * 1.0 (7.2.3) - the one place lhdopt takes them from. */
+extern const int lhd_wbv_health_weighting[LHD_WBV_AXES];
+extern const double lhd_wbv_health_k[LHD_WBV_AXES];
+
+/* Multiplying factor k of seated comfort (8.2.3, seat pan), every axis. */
 #define LHD_WBV_K_COMFORT 1.0
 
 /* Reference duration of A(8): 8 h in s. */
@@ -48,7 +55,7 @@
 /* ISO 2631-1:1997 Annex B health guidance caution zone, default bounds at 8 h. Source of the
  * A(8) default: Figure B.1, zone of equation (B.1) (a_w T^1/2 = const) read at 8 h as
  * 0.45-0.90 m/s^2, the reading most commonly quoted; other published readings are 0.43-0.87 and
- * 0.47-0.93 m/s^2 (DESIGN.md section 4), hence parameters. VDV zone: equation (B.2),
+ * 0.47-0.93 m/s^2 (published copies differ), hence parameters. VDV zone: equation (B.2),
  * 8.5-17 m/s^1.75. */
 #define LHD_WBV_CAUTION_A8_LOWER 0.45
 #define LHD_WBV_CAUTION_A8_UPPER 0.90
@@ -195,5 +202,9 @@ int lhd_wbv_caution_assess(const lhd_wbv_exposure *exposure, const lhd_wbv_cauti
  * returns how many classes apply (0 for a negative or NaN value). labels may be NULL if
  * max_labels is 0. */
 size_t lhd_wbv_comfort_classes(double av_m_s2, const char **labels, size_t max_labels);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -2,7 +2,7 @@
  * BS 6841 / ISO 2631-4 weighting Wb: analog transfer functions (for frequency-domain and
  * state-space evaluation) and streaming digital filters (for sampled signals).
  *
- * Analog definition (ISO 2631-1 Annex A, ISO 8041 Table 3.1; DESIGN.md section 4), s in rad/s:
+ * Analog definition (ISO 2631-1 Annex A, ISO 8041 Table 3.1; docs/architecture.md), s in rad/s:
  *   H = Hh Hl Ht Hs
  *   Hh = 1 / (1 + sqrt2 w1/s + (w1/s)^2)                 high pass, band limit f1
  *   Hl = 1 / (1 + sqrt2 s/w2 + (s/w2)^2)                 low pass, band limit f2
@@ -27,6 +27,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 enum lhd_weighting {
   LHD_WEIGHTING_WK = 0, /* z, seated/standing/recumbent: health, comfort, perception */
   LHD_WEIGHTING_WD,     /* x and y (horizontal), seated/standing/recumbent */
@@ -38,7 +42,7 @@ enum lhd_weighting {
   LHD_WEIGHTING_COUNT
 };
 
-/* Parameters of DESIGN.md section 4 (ISO 8041). Frequencies in Hz; INFINITY drops a factor. */
+/* Parameters of ISO 8041 Table 3.1 (docs/architecture.md). Frequencies in Hz; INFINITY drops a factor. */
 typedef struct {
   double f1_hz;  /* high-pass band limit */
   double f2_hz;  /* low-pass band limit */
@@ -143,5 +147,9 @@ int lhd_weighting_filter_response(const lhd_weighting_filter *filter, double f_h
  * Errors: LHD_EINVAL (NULL pointers). */
 int lhd_weighting_filter_sections(const lhd_weighting_filter *filter, lhd_zbiquad *sections,
                                   size_t *count);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

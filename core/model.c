@@ -525,6 +525,11 @@ int lhd_model_assemble(const lhd_vehicle *vehicle, size_t load_case, lhd_model *
   for (size_t i = 0; i < nc; i++)
     if (vehicle->connections[i].body_b == LHD_ROAD) model.n_contacts++;
   size_t np = model.n_contacts;
+  if (np > LHD_MODEL_ROAD_CONTACTS_MAX) {
+    lhd_set_why(why, why_size, "%zu road contacts: at most %d", np, LHD_MODEL_ROAD_CONTACTS_MAX);
+    status = LHD_EINVAL;
+    goto fail;
+  }
   model.contact_connection = malloc((np ? np : 1) * sizeof *model.contact_connection);
   model.Bk = calloc(n * (np ? np : 1), sizeof *model.Bk);
   model.Bc = calloc(n * (np ? np : 1), sizeof *model.Bc);

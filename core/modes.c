@@ -84,17 +84,23 @@ static void energy_shares(const lhd_model *model, const double *phi, double *q_f
   if (series_share) *series_share = total > 0.0 ? series_total / total : 0.0;
 }
 
-/* Modal assurance criterion between a real mass-normalized shape phi and the complex vector v:
- * |phi^T M v|^2 / (v^H M v). */
-static double mac(const double *M, size_t n, const double *phi, const double complex *v) {
-  double complex num = 0.0;
+/* Modal assurance criterion of the complex vector v against every real mass-normalized shape
+ * phi_j (columns of shape): score[j] = |phi_j^T M v|^2 / (v^H M v), through Mv = M v once, so
+ * all n scores cost O(n^2). Mv: [n] scratch. */
+static void mac_all(const double *M, const double *shape, size_t n, const double complex *v,
+                    double complex *Mv, double *score) {
   double den = 0.0;
-  for (size_t a = 0; a < n; a++)
-    for (size_t b = 0; b < n; b++) {
-      num += phi[a] * M[a + n * b] * v[b];
-      den += creal(conj(v[a]) * M[a + n * b] * v[b]);
-    }
-  return den > 0.0 ? creal(num * conj(num)) / den : 0.0;
+  for (size_t a = 0; a < n; a++) {
+    double complex sum = 0.0;
+    for (size_t b = 0; b < n; b++) sum += M[a + n * b] * v[b];
+    Mv[a] = sum;
+    den += creal(conj(v[a]) * sum);
+  }
+  for (size_t j = 0; j < n; j++) {
+    double complex num = 0.0;
+    for (size_t a = 0; a < n; a++) num += shape[a + n * j] * Mv[a];
+    score[j] = den > 0.0 ? creal(num * conj(num)) / den : 0.0;
+  }
 }
 
 /* Dominant body (kinetic share of the velocity part v, or -1 when nothing moves) and series
@@ -156,7 +162,7 @@ static int damped_modes(const lhd_model *model, double speed, lhd_modes *modes, 
   status = LHD_ENOMEM;
   double *wr = malloc(N * sizeof *wr), *wi = malloc(N * sizeof *wi);
   double *vr = malloc(N * N * sizeof *vr), *vec = malloc(N * sizeof *vec);
-  double complex *v = malloc(n * sizeof *v);
+  double complex *v = malloc(n * sizeof *v), *Mv = malloc(n * sizeof *Mv);
   double *score = malloc(n * N * sizeof *score);
   int *assigned = calloc(N, sizeof *assigned), *reals = calloc(n, sizeof *reals);
   int *complex_of = malloc(n * sizeof *complex_of), *real_of = malloc(2 * n * sizeof *real_of);
@@ -167,7 +173,7 @@ static int damped_modes(const lhd_model *model, double speed, lhd_modes *modes, 
   modes->relax_time_s = malloc(N * sizeof *modes->relax_time_s);
   modes->relax_body = malloc(N * sizeof *modes->relax_body);
   modes->relax_connection = malloc(N * sizeof *modes->relax_connection);
-  if (!wr || !wi || !vr || !vec || !v || !score || !assigned || !reals || !complex_of ||
+  if (!wr || !wi || !vr || !vec || !v || !Mv || !score || !assigned || !reals || !complex_of ||
       !real_of || !phi || !q_full || !kin || !str || !modes->pole_re || !modes->pole_im ||
       !modes->relax_time_s || !modes->relax_body || !modes->relax_connection)
     goto done;
@@ -193,7 +199,7 @@ static int damped_modes(const lhd_model *model, double speed, lhd_modes *modes, 
     }
     for (size_t a = 0; a < n; a++) /* dgeev stores a complex pair k, k+1 as columns (re, im) */
       v[a] = is_complex ? vr[ov + a + N * k] + I * vr[ov + a + N * (k + 1)] : vr[ov + a + N * k];
-    for (size_t j = 0; j < n; j++) score[j + n * k] = mac(model->M, n, modes->shape + n * j, v);
+    mac_all(model->M, modes->shape, n, v, Mv, score + n * k);
   }
   for (size_t j = 0; j < n; j++) complex_of[j] = -1;
   /* Greedy by decreasing MAC: first each mode's oscillating pair, then the real roots of the
@@ -269,6 +275,7 @@ done:
   free(vr);
   free(vec);
   free(v);
+  free(Mv);
   free(score);
   free(assigned);
   free(reals);

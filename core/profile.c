@@ -7,7 +7,6 @@
 #include "lhd_constants.h"
 #include "lhd_error.h"
 
-#define MAX_CONTACTS 64
 
 struct lhd_profile {
   size_t n_contacts;
@@ -16,8 +15,8 @@ struct lhd_profile {
   double dx_m;
   size_t points;          /* N, a power of two */
   double *grid;           /* [4 N]: S, dS/ds, A, dA/ds per point */
-  double offset_m[MAX_CONTACTS]; /* distance of contact p behind the leading contact */
-  double weight_a[MAX_CONTACTS]; /* +1 left, -1 right, 0 centre (or single track) */
+  double offset_m[LHD_MODEL_ROAD_CONTACTS_MAX]; /* distance of contact p behind the leading contact */
+  double weight_a[LHD_MODEL_ROAD_CONTACTS_MAX]; /* +1 left, -1 right, 0 centre (or single track) */
   double n_max;
   double max_offset_m;
   int two_tracks;
@@ -90,7 +89,7 @@ int lhd_profile_create(const lhd_road *road, const lhd_vehicle *vehicle, const l
       !isfinite(config->t_end_s) || !(config->t_end_s > config->t_begin_s) || !isfinite(f_max) ||
       !(ppw >= 4.0) || !isfinite(ppw) || config->f_max_hz < 0.0 ||
       config->points_per_wavelength < 0.0 || model->n_contacts == 0 ||
-      model->n_contacts > MAX_CONTACTS || !(road->gd_n0_m3 >= 0.0) || !(road->waviness > 0.0))
+      model->n_contacts > LHD_MODEL_ROAD_CONTACTS_MAX || !(road->gd_n0_m3 >= 0.0) || !(road->waviness > 0.0))
     return LHD_EINVAL;
   lhd_profile *p = calloc(1, sizeof *p);
   if (!p) return LHD_ENOMEM;

@@ -13,14 +13,12 @@
 #include "lhd_modes.h"
 #include "lhd_operating_force.h"
 #include "lhd_state_space.h"
+#include "lhd_wbv.h"
 #include "lhd_weighting.h"
 #include "response_transfer_impl.h"
 
-/* Seat axes and their ISO 2631-1 health weightings (seated: x, y Wd; z Wk). */
-static const int health_weighting[3] = {LHD_WEIGHTING_WD, LHD_WEIGHTING_WD, LHD_WEIGHTING_WK};
-
 static const int *axis_weightings(const lhd_response_input *in) {
-  return in->weightings ? in->weightings : health_weighting;
+  return in->weightings ? in->weightings : lhd_wbv_health_weighting;
 }
 
 int lhd_response_outputs(const lhd_vehicle *vehicle, const lhd_model *model,
@@ -61,7 +59,7 @@ int lhd_response_outputs(const lhd_vehicle *vehicle, const lhd_model *model,
 
 static int contacts_build(const lhd_vehicle *veh, const lhd_model *model, double speed_m_s,
                           contact_set *cs) {
-  if (model->n_contacts > 64) return LHD_EINVAL;
+  if (model->n_contacts > LHD_MODEL_ROAD_CONTACTS_MAX) return LHD_EINVAL;
   memset(cs, 0, sizeof *cs);
   cs->n = model->n_contacts;
   double lead = -INFINITY;
@@ -492,7 +490,7 @@ typedef struct {
 } input_block;
 
 /* Road groups (at most one per contact) plus operating-force filters. */
-#define INPUT_BLOCKS_MAX (64 + LHD_OPERATING_FORCES_MAX)
+#define INPUT_BLOCKS_MAX (LHD_MODEL_ROAD_CONTACTS_MAX + LHD_OPERATING_FORCES_MAX)
 
 /* The diagonal blocks of the state matrix: vehicle (states [0, off_in)), the input blocks (G
  * road groups, each a copy of road, then one two-state filter per operating force) in

@@ -35,7 +35,7 @@ static int freq_transfer(const response_transfer *te, double f, freq_work *wk,
     for (size_t j = 0; j < n; j++)
       for (size_t i = 0; i < n; i++) wk->Z[i + n * j] += d[i] * zs[m] * d[j];
   }
-  double complex e[64];
+  double complex e[LHD_MODEL_ROAD_CONTACTS_MAX];
   for (size_t p = 0; p < cs->n; p++) e[p] = cexp(-I * w * cs->delay_s[p]);
   for (size_t k = 0; k < nk; k++)
     for (size_t i = 0; i < n; i++) {

@@ -41,12 +41,12 @@
 /* Road contacts of the model: profile-component weights [S, A] and delays. */
 typedef struct {
   size_t n;
-  double w[64][2];
-  double delay_s[64];
+  double w[LHD_MODEL_ROAD_CONTACTS_MAX][2];
+  double delay_s[LHD_MODEL_ROAD_CONTACTS_MAX];
   int two_tracks;
   size_t n_groups;        /* distinct delays */
-  double group_delay_s[64];
-  size_t group_of[64];
+  double group_delay_s[LHD_MODEL_ROAD_CONTACTS_MAX];
+  size_t group_of[LHD_MODEL_ROAD_CONTACTS_MAX];
 } contact_set;
 
 /* Most frequencies response_transfer_block does at once. */

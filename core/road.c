@@ -93,26 +93,3 @@ int lhd_road_filter_build(const lhd_road *road, double speed_m_s, bool two_track
   *out = c;
   return LHD_OK;
 }
-
-void lhd_road_filter_response(const lhd_road_filter *filter, double f_hz,
-                              double complex h[2][2]) {
-  /* (i w I - A) x = B e_k solved by forward substitution: A is lower triangular by
-   * construction (every state is driven only by earlier states or the noise). */
-  size_t n = filter->n;
-  double complex s = I * 2.0 * LHD_PI * f_hz;
-  for (size_t k = 0; k < 2; k++) {
-    double complex x[LHD_ROAD_MAX_STATES];
-    for (size_t i = 0; i < n; i++) {
-      double complex rhs = filter->B[i + n * k];
-      for (size_t j = 0; j < i; j++) rhs += filter->A[i + n * j] * x[j];
-      x[i] = rhs / (s - filter->A[i + n * i]);
-    }
-    double complex hs = 0.0, ha = 0.0;
-    for (size_t i = 0; i < n; i++) {
-      hs += filter->cS[i] * x[i];
-      ha += filter->cA[i] * x[i];
-    }
-    h[0][k] = hs;
-    h[1][k] = ha;
-  }
-}

@@ -1115,10 +1115,8 @@ int lhd_simulate_run(lhd_simulate *s, lhd_simulate_result *res) {
     bpt[2 * i + 1] = bpt[2 * i] + s->bucket.contact_time_s;
   }
   while (bp < nbp && bpt[bp] <= t0) bp++;
-  static const enum lhd_weighting axis_w[LHD_WBV_AXES] = {LHD_WEIGHTING_WD, LHD_WEIGHTING_WD,
-                                                          LHD_WEIGHTING_WK};
   for (int a = 0; a < LHD_WBV_AXES; a++) {
-    lhd_wbv_axis_config wc = {axis_w[a], true, rate, 1.0};
+    lhd_wbv_axis_config wc = {(enum lhd_weighting)lhd_wbv_health_weighting[a], true, rate, 1.0};
     if ((status = lhd_wbv_axis_create(&wc, &r.axes[a])) != LHD_OK) goto done;
   }
   status = LHD_ENOMEM;

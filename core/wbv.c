@@ -148,12 +148,14 @@ double lhd_wbv_vector_sum(const double a[LHD_WBV_AXES], const double k[LHD_WBV_A
   return sqrt(s);
 }
 
+const int lhd_wbv_health_weighting[LHD_WBV_AXES] = {LHD_WEIGHTING_WD, LHD_WEIGHTING_WD,
+                                                   LHD_WEIGHTING_WK};
+const double lhd_wbv_health_k[LHD_WBV_AXES] = {1.4, 1.4, 1.0};
+
 int lhd_wbv_exposure_compute(const lhd_wbv_phase *phases, size_t n, const double *k,
                              lhd_wbv_exposure *out) {
-  static const double k_health[LHD_WBV_AXES] = {LHD_WBV_K_HEALTH_X, LHD_WBV_K_HEALTH_Y,
-                                                LHD_WBV_K_HEALTH_Z};
   if (!phases || n == 0 || !out) return LHD_EINVAL;
-  if (!k) k = k_health;
+  if (!k) k = lhd_wbv_health_k;
   for (int j = 0; j < LHD_WBV_AXES; j++)
     if (!isfinite(k[j]) || k[j] < 0.0) return LHD_EINVAL;
   double sum_t = 0.0, sum_a2t[LHD_WBV_AXES] = {0}, sum_v4[LHD_WBV_AXES] = {0};

@@ -20,7 +20,7 @@
 #define FIT_LO_PER_F2 1e-3
 #define FIT_POINTS 200
 
-/* DESIGN.md section 4 (ISO 8041:2005 Table 3.1; ISO 2631-1:1997 Annex A; Wb: BS 6841 and
+/* docs/architecture.md (ISO 8041:2005 Table 3.1; ISO 2631-1:1997 Annex A; Wb: BS 6841 and
  * ISO 2631-4:2001 Table A.1). */
 static const lhd_weighting_params weighting_params[LHD_WEIGHTING_COUNT] = {
     [LHD_WEIGHTING_WK] = {0.4, 100.0, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91, 1.0},

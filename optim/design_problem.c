@@ -20,14 +20,29 @@ const char *lhd_param_unit(const char *param) {
   return "1";
 }
 
-const char *lhd_metric_unit(const lhd_metric *m) {
-  switch (m->kind) {
-  case LHD_METRIC_VDV8: return "m_per_s1_75";
-  case LHD_METRIC_TRAVEL: return "m";
-  case LHD_METRIC_TYRE_LOAD_RATIO: return "1";
-  default: return "m_per_s2";
-  }
+static const lhd_metric_info metric_table[LHD_METRIC_COUNT] = {
+    {LHD_METRIC_A8, "a8", "a8_m_per_s2", "m_per_s2"},
+    {LHD_METRIC_A8_VECTOR, "a8_vector", "a8_vector_m_per_s2", "m_per_s2"},
+    {LHD_METRIC_A8_X, "a8_x", "a8_x_m_per_s2", "m_per_s2"},
+    {LHD_METRIC_A8_Y, "a8_y", "a8_y_m_per_s2", "m_per_s2"},
+    {LHD_METRIC_A8_Z, "a8_z", "a8_z_m_per_s2", "m_per_s2"},
+    {LHD_METRIC_VDV8, "vdv8", "vdv8_m_per_s1_75", "m_per_s1_75"},
+    {LHD_METRIC_WORST_AV, "worst_av", "worst_av_m_per_s2", "m_per_s2"},
+    {LHD_METRIC_TRAVEL, "travel", NULL, "m"},
+    {LHD_METRIC_TYRE_LOAD_RATIO, "tyre_load_ratio", NULL, "1"},
+};
+
+const lhd_metric_info *lhd_metric_info_of(enum lhd_metric_kind kind) {
+  return &metric_table[kind];
 }
+
+const lhd_metric_info *lhd_metric_lookup(const char *name) {
+  for (size_t k = 0; k < LHD_METRIC_COUNT; k++)
+    if (!strcmp(metric_table[k].name, name)) return &metric_table[k];
+  return NULL;
+}
+
+const char *lhd_metric_unit(const lhd_metric *m) { return metric_table[m->kind].unit; }
 
 const char *lhd_constraint_unit(const lhd_constraint *c) {
   switch (c->kind) {
@@ -45,8 +60,6 @@ void lhd_design_problem_name_columns(lhd_design_problem *p) {
       if (*c == '.') *c = '_';
     snprintf(p->vars[i].column, LHD_COLUMN_MAX, "%.60s_%s", name, lhd_param_unit(p->vars[i].param));
   }
-  static const char *const base[] = {"a8", "a8_vector", "a8_x", "a8_y", "a8_z", "vdv8",
-                                     "worst_av", NULL, "tyre_load_ratio"};
   for (int k = 0; k < 2; k++) {
     lhd_metric *m = &p->objectives[k];
     char column[LHD_COLUMN_MAX]; /* built apart: the struct's own fields are the inputs */
@@ -56,7 +69,7 @@ void lhd_design_problem_name_columns(lhd_design_problem *p) {
     else if (m->kind == LHD_METRIC_TYRE_LOAD_RATIO)
       snprintf(column, sizeof column, "tyre_load_%gsigma_ratio", m->sigma);
     else
-      snprintf(column, sizeof column, "%s_%s", base[m->kind], lhd_metric_unit(m));
+      snprintf(column, sizeof column, "%s", metric_table[m->kind].column);
     memcpy(m->column, column, sizeof column);
   }
   for (size_t j = 0; j < p->n_constraints; j++) {
@@ -202,7 +215,7 @@ static int band_constraint(const lhd_vehicle *v, const lhd_ensemble *ens, const 
     int used = 0;
     for (size_t s = 0; s < ens->n_scenarios; s++) used |= ens->scenarios[s].load_case == l;
     if (!used) continue;
-    lhd_model model;
+    lhd_model model = {0}; /* freed below also when the assembly fails */
     lhd_modes modes;
     int status = lhd_model_assemble(v, l, &model, NULL, 0);
     if (!status) status = lhd_modes_compute(&model, &modes, NULL, 0);

@@ -25,6 +25,10 @@
 #include "lhd_optimizer.h"
 #include "lhd_vehicle.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define LHD_COLUMN_MAX 96
 
 enum lhd_scale { LHD_SCALE_LINEAR, LHD_SCALE_LOG };
@@ -40,6 +44,24 @@ enum lhd_metric_kind {
   LHD_METRIC_A8, LHD_METRIC_A8_VECTOR, LHD_METRIC_A8_X, LHD_METRIC_A8_Y, LHD_METRIC_A8_Z,
   LHD_METRIC_VDV8, LHD_METRIC_WORST_AV, LHD_METRIC_TRAVEL, LHD_METRIC_TYRE_LOAD_RATIO
 };
+
+/* The metrics, one row each: the name a study file uses, the CSV column of the ensemble-wide
+ * ones ("a8_m_per_s2"; NULL for travel and tyre_load_ratio, whose column names their
+ * parameters) and the unit. The one list every other place takes them from. */
+typedef struct {
+  enum lhd_metric_kind kind;
+  const char *name;
+  const char *column;
+  const char *unit;
+} lhd_metric_info;
+
+#define LHD_METRIC_COUNT 9
+
+/* Row `kind` of the table (kind < LHD_METRIC_COUNT). */
+const lhd_metric_info *lhd_metric_info_of(enum lhd_metric_kind kind);
+
+/* The row named `name`, or NULL. */
+const lhd_metric_info *lhd_metric_lookup(const char *name);
 
 typedef struct {
   enum lhd_metric_kind kind;
@@ -121,5 +143,9 @@ const char *lhd_constraint_unit(const lhd_constraint *constraint);
 
 /* Fill column names (vars, objectives, constraints) from the other fields. */
 void lhd_design_problem_name_columns(lhd_design_problem *problem);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

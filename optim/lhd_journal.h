@@ -12,6 +12,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct lhd_journal lhd_journal;
 
 /* FNV-1a 64-bit hash of bytes, continuing from h (start with LHD_HASH_INIT). */
@@ -38,5 +42,9 @@ int lhd_journal_find(const lhd_journal *journal, uint64_t point_hash, int *statu
  * LHD_ENOMEM. */
 int lhd_journal_append(lhd_journal *journal, uint64_t point_hash, int status,
                        const double *values, size_t n_values);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

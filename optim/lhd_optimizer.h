@@ -1,6 +1,6 @@
 /* lhd_optimizer.h - NLopt driver for design problems with two objectives and inequality
  * constraints g(x) <= 0: single-objective minimization with multi-start, and the Pareto front by
- * an epsilon-constraint sweep with a non-dominated filter (DESIGN.md section 5).
+ * an epsilon-constraint sweep with a non-dominated filter (docs/optimization.md).
  *
  * The driver works in the problem's scaled variables u (e.g. log10 of a stiffness) within
  * [lower, upper]. Gradients for the gradient-based algorithms are central finite differences
@@ -13,6 +13,10 @@
 
 #include <signal.h>
 #include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 #define LHD_OPT_MAX_VARIABLES 32
 #define LHD_OPT_MAX_CONSTRAINTS 32
@@ -101,5 +105,9 @@ const char *lhd_opt_code_name(int nlopt_code);
 /* Parse "slsqp", "mma", "cobyla", "isres". Returns 0, or -1 for an unknown name. */
 int lhd_opt_algorithm_parse(const char *name, enum lhd_opt_algorithm *out);
 const char *lhd_opt_algorithm_name(enum lhd_opt_algorithm algorithm);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -8,6 +8,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define LHD_SOBOL_MAX_DIM 16
 
 /* Full factorial: levels[j] >= 1 equally spaced levels per dimension (1 level: 0.5; L levels:
@@ -26,5 +30,9 @@ int lhd_sampling_sobol(size_t n, size_t d, size_t skip, double *points);
 
 /* Uniform double in [0, 1) from a splitmix64 state (deterministic across platforms). */
 double lhd_sampling_uniform(uint64_t *state);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

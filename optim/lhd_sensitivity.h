@@ -15,6 +15,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Points of a Sobol-index plan: [n_base (d + 2) x d] row-major, rows A (n_base), B (n_base),
  * then AB_1 (n_base), ..., AB_d. Needs 2 d <= LHD_SOBOL_MAX_DIM. Errors: LHD_EINVAL. */
 size_t lhd_sobol_plan_size(size_t n_base, size_t d);
@@ -42,5 +46,9 @@ typedef struct {
 /* Elementary effects from f on the plan (same order). out: [d]. Errors: LHD_EINVAL. */
 int lhd_morris_analyze(size_t r, size_t d, const double *points, const double *f,
                        lhd_morris_effect *out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

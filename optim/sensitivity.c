@@ -75,8 +75,8 @@ int lhd_sobol_analyze(size_t n, size_t d, const double *f, size_t resamples, dou
   uint64_t state = seed;
   for (size_t b = 0; b < resamples; b++) {
     for (size_t k = 0; k < n; k++) idx[k] = (size_t)(lhd_sampling_uniform(&state) * (double)n);
-    double t1[64], tt[64];
-    if (d > 64 || sobol_estimate(n, d, f, idx, t1, tt)) {
+    double t1[LHD_SOBOL_MAX_DIM], tt[LHD_SOBOL_MAX_DIM];
+    if (d > LHD_SOBOL_MAX_DIM || sobol_estimate(n, d, f, idx, t1, tt)) {
       status = LHD_EINVAL;
       goto done;
     }

@@ -1,4 +1,4 @@
-/* lhd_csv.h - CSV cells as DESIGN.md section 6 asks: '.' decimal, round-trip precision, and an
+/* lhd_csv.h - CSV cells as every lhdopt CSV has them: '.' decimal, round-trip precision, and an
  * empty cell (never "nan") for a value that could not be computed.
  */
 #ifndef LHD_CSV_H
@@ -6,10 +6,18 @@
 
 #include <stdio.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Write one numeric cell, preceded by a comma unless it is the first cell of the row. */
 void lhd_csv_number(FILE *out, double value, int first_in_row);
 
 /* Write one text cell, quoted only when it contains a comma, quote or newline. */
 void lhd_csv_text(FILE *out, const char *value, int first_in_row);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -11,6 +11,10 @@
 #include <stdbool.h>
 #include <stdio.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define LHD_JSON_MAX_DEPTH 32
 
 typedef struct {
@@ -40,5 +44,9 @@ int lhd_json_finish(lhd_json *json);
 /* Format a double with the shortest "%.{15,16,17}g" that round-trips; "" for non-finite.
  * buf must hold at least 32 bytes. Returns buf. Used by the CSV and JSON writers. */
 char *lhd_format_double(char *buf, double value);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -13,11 +13,20 @@
 #include "lhd_wbv.h"
 #include "lhd_weighting.h"
 
-/* Write the key "axes" and its object into the open JSON object `json`. metrics, weighting and
- * k have LHD_WBV_AXES entries (x, y, z); a8 and vdv8 (daily exposure per axis, k applied) may be
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Write the key "axes" and its object into the open JSON object `json`. metrics, weighting
+ * (enum lhd_weighting values, as lhd_wbv_health_weighting) and k have LHD_WBV_AXES entries
+ * (x, y, z); a8 and vdv8 (daily exposure per axis, k applied) may be
  * NULL, then those keys are written as null. */
 void lhd_wbv_json_axes(lhd_json *json, const lhd_wbv_axis_metrics *metrics,
-                       const enum lhd_weighting *weighting, const double *k, const double *a8,
+                       const int *weighting, const double *k, const double *a8,
                        const double *vdv8);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

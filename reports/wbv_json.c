@@ -8,7 +8,7 @@ static void kv(lhd_json *j, const char *key, double value) {
 }
 
 void lhd_wbv_json_axes(lhd_json *j, const lhd_wbv_axis_metrics *m,
-                       const enum lhd_weighting *weighting, const double *k, const double *a8,
+                       const int *weighting, const double *k, const double *a8,
                        const double *vdv8) {
   static const char *const names[LHD_WBV_AXES] = {"x", "y", "z"};
   lhd_json_key(j, "axes");
@@ -17,7 +17,7 @@ void lhd_wbv_json_axes(lhd_json *j, const lhd_wbv_axis_metrics *m,
     lhd_json_key(j, names[a]);
     lhd_json_object_begin(j);
     lhd_json_key(j, "weighting");
-    lhd_json_string(j, lhd_weighting_name(weighting[a]));
+    lhd_json_string(j, lhd_weighting_name((enum lhd_weighting)weighting[a]));
     kv(j, "k", k[a]);
     kv(j, "mean", m[a].mean_m_s2);
     kv(j, "rms", m[a].rms_m_s2);

@@ -33,10 +33,16 @@ typedef struct {
   size_t col[N_COLS];     /* 1-based character column of each cell */
 } row;
 
+/* Bytes read from the file at a time (the reader's own buffer; the FILE is unbuffered). */
+#define IN_BLOCK 65536
+
 struct lhd_accel_csv {
   FILE *file;
   char *path;
-  char *buf;           /* current line */
+  char *in;            /* input block, IN_BLOCK bytes */
+  size_t in_pos, in_len; /* unread bytes are in[in_pos..in_len) */
+  char *buf;           /* current line, NUL-terminated, without its line ending */
+  size_t len;          /* its length in bytes */
   size_t cap;          /* capacity of buf */
   size_t line;         /* number of the last line read */
   size_t n_fields;     /* cells per row (header) */
@@ -68,28 +74,73 @@ static void set_diag(lhd_accel_csv_diag *diag, const char *path, size_t line, si
   diag->column = line > 0 ? (col > 0 ? col : 1) : 0;
 }
 
-/* Read the next line into r->buf (without the line ending). Returns 1 on a line, 0 at EOF,
- * LHD_EIO or LHD_ENOMEM on failure. */
-static int read_line(lhd_accel_csv *r) {
-  size_t len = 0;
+/* Append n bytes to the current line, growing buf (never beyond LHD_ACCEL_CSV_LINE_MAX). */
+static int append(lhd_accel_csv *r, const char *b, size_t n, lhd_accel_csv_diag *diag) {
+  if (n > LHD_ACCEL_CSV_LINE_MAX - r->len) {
+    set_diag(diag, r->path, r->line + 1, LHD_ACCEL_CSV_LINE_MAX + 1,
+             "line longer than %lu bytes (not an accelerometer log?)",
+             (unsigned long)LHD_ACCEL_CSV_LINE_MAX);
+    return LHD_EPARSE;
+  }
+  if (r->cap - r->len <= n) { /* room for the bytes and the terminating NUL */
+    size_t cap = r->cap ? r->cap : 256;
+    while (cap - r->len <= n) cap *= 2;
+    char *grown = realloc(r->buf, cap);
+    if (!grown) {
+      set_diag(diag, r->path, r->line + 1, 1, "out of memory reading a %zu-byte line",
+               r->len + n);
+      return LHD_ENOMEM;
+    }
+    r->buf = grown;
+    r->cap = cap;
+  }
+  memcpy(r->buf + r->len, b, n);
+  r->len += n;
+  return LHD_OK;
+}
+
+/* Read the next line into r->buf (NUL-terminated, without its "\n" or "\r\n"; the last line
+ * needs no line ending). A NUL byte anywhere is an error, found as soon as it is read (so
+ * /dev/zero fails at once). Returns 1 on a line, 0 at end of file, or LHD_EIO, LHD_EPARSE,
+ * LHD_ENOMEM with diag set. */
+static int read_line(lhd_accel_csv *r, lhd_accel_csv_diag *diag) {
+  r->len = 0;
+  bool any = false; /* bytes of this line seen (an empty last line is no line) */
   for (;;) {
-    if (r->cap - len < 2) {
-      size_t cap = r->cap ? 2 * r->cap : 256;
-      char *b = realloc(r->buf, cap);
-      if (!b) return LHD_ENOMEM;
-      r->buf = b;
-      r->cap = cap;
+    if (r->in_pos == r->in_len) {
+      r->in_pos = 0;
+      r->in_len = fread(r->in, 1, IN_BLOCK, r->file);
+      if (r->in_len == 0) {
+        if (ferror(r->file)) {
+          if (r->line > 0)
+            set_diag(diag, r->path, 0, 0, "read failed after line %zu: %s", r->line,
+                     strerror(errno));
+          else set_diag(diag, r->path, 0, 0, "read failed: %s", strerror(errno));
+          return LHD_EIO;
+        }
+        if (!any) return 0;
+        break;
+      }
     }
-    if (!fgets(r->buf + len, (int)(r->cap - len > 1u << 30 ? 1u << 30 : r->cap - len), r->file)) {
-      if (ferror(r->file)) return LHD_EIO;
-      if (len == 0) return 0;
-      break;
+    const char *b = r->in + r->in_pos;
+    size_t avail = r->in_len - r->in_pos;
+    const char *nl = memchr(b, '\n', avail);
+    size_t n = nl ? (size_t)(nl - b) : avail;
+    const char *nul = memchr(b, '\0', n);
+    if (nul) {
+      set_diag(diag, r->path, r->line + 1, r->len + (size_t)(nul - b) + 1,
+               "NUL byte (a binary file, or a log cut off by a crash?)");
+      return LHD_EPARSE;
     }
-    len += strlen(r->buf + len);
-    if (len > 0 && r->buf[len - 1] == '\n') break;
+    int rc = append(r, b, n, diag);
+    if (rc) return rc;
+    any = true;
+    r->in_pos += nl ? n + 1 : n;
+    if (nl) break;
   }
   r->line++;
-  while (len > 0 && (r->buf[len - 1] == '\n' || r->buf[len - 1] == '\r')) r->buf[--len] = '\0';
+  while (r->len > 0 && r->buf[r->len - 1] == '\r') r->len--;
+  r->buf[r->len] = '\0';
   return 1;
 }
 
@@ -153,11 +204,11 @@ static int parse_header(lhd_accel_csv *r, lhd_accel_csv_diag *diag) {
 /* Parse r->buf as a data row. */
 static int parse_row(lhd_accel_csv *r, row *out, lhd_accel_csv_diag *diag) {
   size_t field = 0;
-  const char *p = r->buf;
+  const char *p = r->buf, *lim = r->buf + r->len;
   out->line = r->line;
   for (;; field++) {
-    const char *e = strchr(p, ',');
-    if (!e) e = p + strlen(p);
+    const char *e = memchr(p, ',', (size_t)(lim - p));
+    if (!e) e = lim;
     if (field < r->n_fields) {
       for (int c = 0; c < N_COLS; c++) {
         if (r->index[c] != (long)field) continue;
@@ -165,36 +216,34 @@ static int parse_row(lhd_accel_csv *r, row *out, lhd_accel_csv_diag *diag) {
         trim(&b, &end);
         size_t col = (size_t)(b - r->buf) + 1;
         out->col[c] = col;
-        char cell[64];
-        size_t len = (size_t)(end - b);
-        if (len == 0) {
+        if (b == end) {
           set_diag(diag, r->path, r->line, col, "column '%s': empty cell", col_names[c]);
           return LHD_EPARSE;
         }
-        if (len >= sizeof cell) len = sizeof cell - 1; /* longer: certainly not a number */
-        memcpy(cell, b, len);
-        cell[len] = '\0';
+        /* strtod straight on the line: it stops at the ',' (or the trimmed blanks, or the
+           NUL) that ends the cell, so a number of any length is read without a copy */
         char *stop;
-        errno = 0;
-        double v = strtod(cell, &stop);
-        if (stop == cell || *stop != '\0' || (size_t)(end - b) != len) {
-          set_diag(diag, r->path, r->line, col, "column '%s': not a number: '%.*s'",
-                   col_names[c], (int)(end - b > 40 ? 40 : end - b), b);
+        double v = strtod(b, &stop);
+        if (stop != end) {
+          set_diag(diag, r->path, r->line, col, "column '%s': not a number: '%.*s%s'",
+                   col_names[c], (int)(end - b > 40 ? 40 : end - b), b,
+                   end - b > 40 ? "..." : "");
           return LHD_EPARSE;
         }
         if (!isfinite(v)) {
-          set_diag(diag, r->path, r->line, col, "column '%s': not a finite number: '%s'",
-                   col_names[c], cell);
+          set_diag(diag, r->path, r->line, col, "column '%s': not a finite number: '%.*s%s'",
+                   col_names[c], (int)(end - b > 40 ? 40 : end - b), b,
+                   end - b > 40 ? "..." : "");
           return LHD_EPARSE;
         }
         out->v[c] = v;
       }
     }
-    if (*e == '\0') break;
+    if (e == lim) break;
     p = e + 1;
   }
   if (field + 1 != r->n_fields) {
-    set_diag(diag, r->path, r->line, strlen(r->buf) + 1, "row has %zu cells, the header has %zu",
+    set_diag(diag, r->path, r->line, r->len + 1, "row has %zu cells, the header has %zu",
              field + 1, r->n_fields);
     return LHD_EPARSE;
   }
@@ -204,12 +253,8 @@ static int parse_row(lhd_accel_csv *r, row *out, lhd_accel_csv_diag *diag) {
 /* Next data row (skipping blank and comment lines): 1 row, 0 EOF, < 0 error. */
 static int next_row(lhd_accel_csv *r, row *out, lhd_accel_csv_diag *diag) {
   for (;;) {
-    int rc = read_line(r);
-    if (rc < 0) {
-      set_diag(diag, r->path, 0, 0, "read failed after line %zu: %s", r->line,
-               rc == LHD_ENOMEM ? "out of memory" : strerror(errno));
-      return rc;
-    }
+    int rc = read_line(r, diag);
+    if (rc < 0) return rc;
     if (rc == 0) return 0;
     if (blank_or_comment(r->buf)) continue;
     rc = parse_row(r, out, diag);
@@ -271,15 +316,19 @@ int lhd_accel_csv_open(const char *path, const lhd_accel_csv_options *options,
     rc = LHD_EIO;
     goto error;
   }
+  if (!(r->in = malloc(IN_BLOCK))) {
+    set_diag(diag, path, 0, 0, "out of memory");
+    rc = LHD_ENOMEM;
+    goto error;
+  }
+  setvbuf(r->file, NULL, _IONBF, 0); /* read() straight into r->in */
   /* header */
   for (;;) {
-    rc = read_line(r);
-    if (rc < 0) {
-      set_diag(diag, path, 0, 0, "read failed: %s", strerror(errno));
-      goto error;
-    }
+    rc = read_line(r, diag);
+    if (rc < 0) goto error;
     if (rc == 0) {
-      set_diag(diag, path, r->line + 1, 1, "no header row (empty file)");
+      set_diag(diag, path, r->line + 1, 1, "no header row (%s)",
+               r->line == 0 ? "empty file" : "only blank or comment lines");
       rc = LHD_EPARSE;
       goto error;
     }
@@ -333,6 +382,8 @@ int lhd_accel_csv_read(lhd_accel_csv *reader, double *ax, double *ay, double *az
                        size_t *count, lhd_accel_csv_diag *diag) {
   if (!reader || !count || max == 0 || !ax || !ay || !az) return LHD_EINVAL;
   *count = 0;
+  lhd_accel_csv_diag local;
+  if (!diag) diag = &local; /* the reader keeps the message of a failure */
   if (reader->failed) {
     if (diag) *diag = reader->failed_diag;
     return reader->failed;
@@ -348,7 +399,13 @@ int lhd_accel_csv_read(lhd_accel_csv *reader, double *ax, double *ay, double *az
         *count = n;
         return fail(reader, rc, diag);
       }
-      if (rc == 0) break;
+      if (rc == 0) {
+        if (reader->rows + n == 0) { /* header only (possible with a given rate) */
+          set_diag(diag, reader->path, reader->line + 1, 1, "no data rows");
+          return fail(reader, LHD_EPARSE, diag);
+        }
+        break;
+      }
       if (reader->use_t) {
         rc = check_time(reader, &w, diag);
         if (rc < 0) {
@@ -370,6 +427,7 @@ int lhd_accel_csv_read(lhd_accel_csv *reader, double *ax, double *ay, double *az
 void lhd_accel_csv_close(lhd_accel_csv *reader) {
   if (!reader) return;
   if (reader->file) fclose(reader->file);
+  free(reader->in);
   free(reader->buf);
   free(reader->path);
   free(reader);

@@ -10,6 +10,10 @@
 #include "lhd_optimizer.h"
 #include "lhd_study_file.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
   lhd_design_problem problem;   /* refers to the study's vehicle and ensemble */
   lhd_opt_settings settings;
@@ -75,5 +79,9 @@ typedef struct {
 /* Parse the `retrofit` section of the study file `path`. Errors as above. */
 int lhd_retrofit_file_load(const char *path, const lhd_study *study, lhd_retrofit_study *out,
                            char *message, size_t message_size);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

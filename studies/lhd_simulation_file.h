@@ -14,6 +14,10 @@
 #include "lhd_simulate.h"
 #include "lhd_vehicle.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Defaults (docs/simulation.md gives the reasons). */
 #define LHD_SIMULATION_DURATION_DEFAULT 60.0   /* s */
 #define LHD_SIMULATION_WARMUP_DEFAULT 2.0      /* s */
@@ -66,5 +70,9 @@ void lhd_simulation_file_free(lhd_simulation_spec *spec);
 int lhd_simulation_file_bucket(const lhd_simulation_spec *spec, const lhd_vehicle *vehicle,
                                size_t load_case, lhd_simulate_bucket *out, char *message,
                                size_t message_size);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -9,6 +9,10 @@
 #include "lhd_ensemble.h"
 #include "lhd_vehicle.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
   char name[LHD_NAME_MAX];
   char *vehicle_path;       /* the vehicle file, resolved relative to the study file; owned */
@@ -24,5 +28,9 @@ int lhd_study_file_load(const char *path, lhd_study *out, char *message, size_t 
 
 /* Free a study; NULL is a no-op. */
 void lhd_study_free(lhd_study *study);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -8,10 +8,18 @@
 
 #include "lhd_vehicle.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Parse and validate `path`. On failure `message` receives one line
  * "FILE:LINE:COL: error: WHAT (key PATH)" and *out is untouched.
  * Errors: LHD_EIO (cannot read), LHD_EPARSE (syntax or content), LHD_ENOMEM. */
 int lhd_vehicle_file_load(const char *path, lhd_vehicle *out, char *message,
                           size_t message_size);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -1,5 +1,5 @@
 /* The 3-D R1700G-class model (studies/vehicles/r1700g-3d.yaml), the 23 t wheel loader
- * (wheel-loader-23t.yaml) and the Eger validation study (issue 6).
+ * (wheel-loader-23t.yaml) and the Eger validation study.
  *
  * Oracles: the maker's axle loads (reference/r1700g.csv); the statics of a free trunnion (no
  * moment about its axis, nothing reaching the frame when the tyres only push vertically); mirror

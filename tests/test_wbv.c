@@ -192,7 +192,7 @@ static void test_weighted_sine(void **state) {
 static void test_vector_sum(void **state) {
   (void)state;
   const double a[3] = {0.3, 0.4, 0.5};
-  const double kh[3] = {LHD_WBV_K_HEALTH_X, LHD_WBV_K_HEALTH_Y, LHD_WBV_K_HEALTH_Z};
+  const double *kh = lhd_wbv_health_k;
   const double kc[3] = {1.0, 1.0, 1.0};
   /* (1.4 * 0.3)^2 + (1.4 * 0.4)^2 + 0.5^2 = 0.1764 + 0.3136 + 0.25 = 0.74 */
   assert_close(lhd_wbv_vector_sum(a, kh), sqrt(0.74), 1e-15);

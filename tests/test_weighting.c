@@ -136,7 +136,7 @@ static void test_iso8041_reference_values(void **state) {
   }
 }
 
-/* Independent transcription of DESIGN.md section 4 in complex arithmetic. */
+/* Independent transcription of the weighting definition (docs/architecture.md) in complex arithmetic. */
 static double complex formula(const double p[10], double f) {
   double complex s = I * TWO_PI * f;
   double w1 = TWO_PI * p[0], w2 = TWO_PI * p[1], w3 = TWO_PI * p[2], w4 = TWO_PI * p[3];
@@ -157,7 +157,7 @@ static double complex formula(const double p[10], double f) {
 
 static void test_response_matches_formula(void **state) {
   (void)state;
-  /* f1 f2 f3 f4 Q4 f5 Q5 f6 Q6 K, typed from DESIGN.md section 4 */
+  /* f1 f2 f3 f4 Q4 f5 Q5 f6 Q6 K, typed from ISO 8041 Table 3.1 (docs/architecture.md) */
   static const double p[LHD_WEIGHTING_COUNT][10] = {
       [LHD_WEIGHTING_WK] = {0.4, 100, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91, 1},
       [LHD_WEIGHTING_WD] = {0.4, 100, 2, 2, 0.63, INFINITY, 1, INFINITY, 1, 1},

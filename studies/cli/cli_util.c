@@ -6,6 +6,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "lhd_atomic_file.h"
@@ -130,4 +131,42 @@ int cli_write_matrix_csv(const char *path, const double *a, size_t rows, size_t 
     fputc('\n', out);
   }
   return lhd_atomic_file_commit(file);
+}
+
+static double monotonic_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void cli_progress_start(cli_progress *p) {
+  p->tty = isatty(STDERR_FILENO);
+  p->interval_s = CLI_PROGRESS_INTERVAL_S;
+  const char *env = getenv("LHDOPT_PROGRESS_INTERVAL");
+  double v;
+  if (env && *env && !cli_parse_double(env, &v) && v >= 0.0) p->interval_s = v;
+  p->tty_delay_s = 0.0;
+  p->started_s = p->last_s = monotonic_s();
+  p->drawn = 0;
+}
+
+double cli_progress_elapsed(const cli_progress *p) { return monotonic_s() - p->started_s; }
+
+void cli_progress_update(cli_progress *p, const char *fmt, ...) {
+  double now = monotonic_s();
+  if (p->tty ? now - p->started_s < p->tty_delay_s : now - p->last_s < p->interval_s) return;
+  va_list ap;
+  va_start(ap, fmt);
+  fputs(p->tty ? "\rlhdopt: " : "lhdopt: ", stderr);
+  vfprintf(stderr, fmt, ap);
+  fputs(p->tty ? "   " : "\n", stderr); /* the spaces clear a longer previous line */
+  va_end(ap);
+  fflush(stderr);
+  if (p->tty) p->drawn = 1;
+  else p->last_s = now;
+}
+
+void cli_progress_end(cli_progress *p) {
+  if (p->drawn) fputc('\n', stderr);
+  p->drawn = 0;
 }

@@ -54,4 +54,39 @@ int cli_write_matrix_csv(const char *path, const double *a, size_t rows, size_t 
 /* Join directory and file name into buf; returns buf. */
 char *cli_join_path(char *buf, size_t size, const char *dir, const char *name);
 
+/* Progress of a long run, on stderr.
+ * - stderr is a terminal: a live line "\rlhdopt: MESSAGE" redrawn in place on every update
+ *   (after tty_delay_s, 0 by default), ended by cli_progress_end with a newline.
+ * - otherwise (a log file, a pipe): a plain line "lhdopt: MESSAGE\n" at most every interval_s,
+ *   the first one interval_s after the start, so a short run logs nothing and a long one is
+ *   never silent. interval_s is CLI_PROGRESS_INTERVAL_S, or the environment variable
+ *   LHDOPT_PROGRESS_INTERVAL (seconds >= 0; 0 prints every update, for tests).
+ * Usage: cli_progress p; cli_progress_start(&p); ... cli_progress_update(&p, "simulate: %.1f s",
+ * t); ... cli_progress_end(&p). Updates are cheap when nothing is printed (one clock read,
+ * the message is not formatted), so a caller may update often. Not thread-safe: serialize
+ * the updates (e.g. inside an omp critical section). */
+#define CLI_PROGRESS_INTERVAL_S 10.0
+
+typedef struct {
+  int tty;            /* stderr is a terminal: live line */
+  double interval_s;  /* least time between plain lines, s */
+  double tty_delay_s; /* no live line before this time after the start, s */
+  double started_s;   /* monotonic clock at the start, s */
+  double last_s;      /* when the last plain line was printed (or the start), s */
+  int drawn;          /* a live line is on screen */
+} cli_progress;
+
+void cli_progress_start(cli_progress *p);
+
+/* Seconds since cli_progress_start. */
+double cli_progress_elapsed(const cli_progress *p);
+
+/* Show MESSAGE (printf format, no newline, no "lhdopt: ") if it is due. */
+void cli_progress_update(cli_progress *p, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+
+/* End the live line (newline) if one was drawn; no-op otherwise. Call before other stderr
+ * output, and at the end of the run. */
+void cli_progress_end(cli_progress *p);
+
 #endif

@@ -2,6 +2,7 @@
  * Latin hypercube, Sobol or full factorial points, each evaluated over the ensemble, resumable
  * through an evaluation journal. */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,6 +14,7 @@
 #include "lhd_csv.h"
 #include "lhd_error.h"
 #include "lhd_optimization_file.h"
+#include "lhd_output_dir.h"
 #include "lhd_sampling.h"
 #include "plan_eval.h"
 
@@ -22,9 +24,10 @@ static const char usage_text[] =
     "design section's variables) over its ensemble: DIR/doe.csv with the inputs, the exposure\n"
     "metrics (A(8) per axis and overall, VDV(8), worst scenario), every constraint value and\n"
     "margin, feasibility and the failure reason of a point that could not be evaluated.\n\n"
-    "  --out DIR    output directory (default out/<study name>-doe); DIR/journal.txt records\n"
-    "               every evaluation as it finishes: run the same command again after a kill\n"
-    "               and it resumes, skipping finished points, with identical results\n"
+    "  --out DIR    output directory (default out/<study name>-doe), replaced as a whole when\n"
+    "               the run succeeds; DIR/journal.txt records every evaluation as it\n"
+    "               finishes and is kept: run the same command again after a kill and it\n"
+    "               resumes, skipping finished points, with identical results\n"
     "  --threads N  OpenMP threads across points (results do not depend on N)\n";
 
 /* The plan in physical units: [n x n_vars]. */
@@ -71,7 +74,8 @@ static int write_doe_csv(const char *path, const lhd_doe *d, const double *plan,
   FILE *out = lhd_atomic_file_stream(file);
   fputs("point", out);
   for (size_t i = 0; i < p->n_vars; i++) fprintf(out, ",%s", p->vars[i].column);
-  for (size_t k = 0; k < PLAN_METRICS; k++) fprintf(out, ",%s", plan_metric_columns[k]);
+  for (size_t k = 0; k < PLAN_METRICS; k++)
+    fprintf(out, ",%s", lhd_metric_info_of((enum lhd_metric_kind)k)->column);
   for (size_t j = 0; j < p->n_constraints; j++)
     fprintf(out, ",%s,%s_margin_%s", p->constraints[j].column, p->constraints[j].name,
             lhd_constraint_unit(&p->constraints[j]));
@@ -92,7 +96,7 @@ static int write_doe_csv(const char *path, const lhd_doe *d, const double *plan,
     lhd_csv_text(out, ok ? "ok" : lhd_strerror(status[k]), 0);
     fputc('\n', out);
   }
-  return lhd_atomic_file_commit(file);
+  return lhd_atomic_file_finish(file, ferror(out) ? LHD_EIO : LHD_OK);
 }
 
 int lhd_cmd_doe(int argc, char **argv) {
@@ -133,15 +137,31 @@ int lhd_cmd_doe(int argc, char **argv) {
     cli_error("doe: cannot read %s", file);
     goto done;
   }
-  if (lhd_make_directory(out_dir)) {
-    cli_error("doe: cannot create directory %s", out_dir);
+  /* doe.csv is staged and replaces the folder on success; the journal is live in DIR itself
+     (it must survive a kill) and is carried over into the new folder (lhd_output_dir.h) */
+  lhd_output_dir *od = NULL;
+  if ((st_code = lhd_output_dir_begin(out_dir, &od)) || (st_code = lhd_make_directory(out_dir)) ||
+      (st_code = lhd_output_dir_keep(od, "journal.txt"))) {
+    cli_error("doe: cannot create directory %s: %s", out_dir,
+              lhd_atomic_file_strerror(st_code, errno));
+    lhd_output_dir_abort(od);
     goto done;
   }
   cli_join_path(path, sizeof path, out_dir, "journal.txt");
-  if (plan_evaluate("doe", &d.problem, plan, n, path, study_hash, (int)threads, &r)) goto done;
+  if (plan_evaluate("doe", &d.problem, plan, n, path, study_hash, (int)threads, &r)) {
+    lhd_output_dir_abort(od);
+    goto done;
+  }
+  char staged[4200];
   cli_join_path(path, sizeof path, out_dir, "doe.csv");
-  if ((st_code = write_doe_csv(path, &d, plan, n, r.status, r.values, r.n_values))) {
-    cli_error("doe: cannot write %s: %s", path, lhd_strerror(st_code));
+  if ((st_code = lhd_output_dir_path(od, "doe.csv", staged, sizeof staged)) ||
+      (st_code = write_doe_csv(staged, &d, plan, n, r.status, r.values, r.n_values))) {
+    cli_error("doe: cannot write %s: %s", path, lhd_atomic_file_strerror(st_code, errno));
+    lhd_output_dir_abort(od);
+    goto done;
+  }
+  if ((st_code = lhd_output_dir_commit(od))) {
+    cli_error("doe: cannot replace %s: %s", out_dir, lhd_atomic_file_strerror(st_code, errno));
     goto done;
   }
   size_t failed = 0, feasible = 0;

@@ -1,5 +1,6 @@
 /* lhdopt modes - natural and damped modes, energy shares and static equilibrium of a vehicle;
  * optionally export the assembled model. */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,6 +14,7 @@
 #include "lhd_json.h"
 #include "lhd_model.h"
 #include "lhd_modes.h"
+#include "lhd_output_dir.h"
 #include "lhd_state_space.h"
 #include "lhd_vehicle_file.h"
 
@@ -35,7 +37,8 @@ static const char usage_text[] =
     "                    Bk.csv Bc.csv (road displacement/velocity -> generalized force),\n"
     "                    Bf.csv (operating forces), gravity.csv, series.csv and the\n"
     "                    first-order form at the speed: states.csv, A.csv, B_road.csv,\n"
-    "                    B_rate.csv, B_force.csv, pos_basis.csv (docs/vehicle-format.md)\n\n"
+    "                    B_rate.csv, B_force.csv, pos_basis.csv (docs/vehicle-format.md);\n"
+    "                    DIR is replaced as a whole, or left as it was on an error\n\n"
     "VEHICLE may name a bundled file (quarter-car.yaml, seed-6dof.yaml, r1700g.yaml).\n";
 
 #define MAX_BANDS 16
@@ -309,59 +312,78 @@ static int write_states(const char *path, const lhd_vehicle *veh, const lhd_mode
   return lhd_atomic_file_commit(file);
 }
 
+/* Where the export writes: the staged path of each file, and which one failed. */
+typedef struct {
+  const char *dir; /* the staging directory of the transaction */
+  const char *name;
+  char path[4096];
+  int err;         /* errno right after the failing call */
+} export_files;
+
+static const char *staged(export_files *x, const char *name) {
+  x->name = name;
+  return cli_join_path(x->path, sizeof x->path, x->dir, name);
+}
+
 /* The first-order form at `speed` (lhd_state_space.h). */
-static int export_state_space(const char *dir, const lhd_vehicle *veh, const lhd_model *model,
-                              double speed, char *path, size_t path_size) {
+static int export_state_space(export_files *x, const lhd_vehicle *veh, const lhd_model *model,
+                              double speed) {
   lhd_state_space ss;
+  x->name = "A.csv";
   int status = lhd_state_space_build(model, speed, &ss);
   size_t N = ss.n_state;
   if (status) return status;
-  status = cli_write_matrix_csv(cli_join_path(path, path_size, dir, "A.csv"), ss.A, N, N);
+  status = cli_write_matrix_csv(staged(x, "A.csv"), ss.A, N, N);
   if (!status && model->n_contacts)
-    status = cli_write_matrix_csv(cli_join_path(path, path_size, dir, "B_road.csv"), ss.B_road,
-                                  N, model->n_contacts);
+    status = cli_write_matrix_csv(staged(x, "B_road.csv"), ss.B_road, N, model->n_contacts);
   if (!status && model->n_contacts)
-    status = cli_write_matrix_csv(cli_join_path(path, path_size, dir, "B_rate.csv"), ss.B_rate,
-                                  N, model->n_contacts);
+    status = cli_write_matrix_csv(staged(x, "B_rate.csv"), ss.B_rate, N, model->n_contacts);
   if (!status && model->n_forces)
-    status = cli_write_matrix_csv(cli_join_path(path, path_size, dir, "B_force.csv"),
-                                  ss.B_force, N, model->n_forces);
+    status = cli_write_matrix_csv(staged(x, "B_force.csv"), ss.B_force, N, model->n_forces);
   if (!status)
-    status = cli_write_matrix_csv(cli_join_path(path, path_size, dir, "pos_basis.csv"),
-                                  model->pos_basis, model->n, model->n_pos);
-  if (!status) status = write_states(cli_join_path(path, path_size, dir, "states.csv"), veh, model);
-  if (!status && model->n_series)
-    status = write_series(cli_join_path(path, path_size, dir, "series.csv"), veh, model);
+    status = cli_write_matrix_csv(staged(x, "pos_basis.csv"), model->pos_basis, model->n,
+                                  model->n_pos);
+  if (!status) status = write_states(staged(x, "states.csv"), veh, model);
+  if (!status && model->n_series) status = write_series(staged(x, "series.csv"), veh, model);
+  x->err = errno;
   lhd_state_space_free(&ss);
   return status;
 }
 
+/* The export folder, all files or none (lhd_output_dir.h); reports its own error. */
 static int export_model(const char *dir, const lhd_vehicle *veh, const lhd_model *model,
                         double speed) {
-  char path[4096];
   size_t n = model->n;
-  int status = lhd_make_directory(dir);
-  if (!status) status = cli_write_matrix_csv(cli_join_path(path, sizeof path, dir, "M.csv"), model->M, n, n);
-  if (!status) status = cli_write_matrix_csv(cli_join_path(path, sizeof path, dir, "K.csv"), model->K, n, n);
-  if (!status) status = cli_write_matrix_csv(cli_join_path(path, sizeof path, dir, "C.csv"), model->C, n, n);
+  lhd_output_dir *od;
+  int status = lhd_output_dir_begin(dir, &od);
+  if (status) {
+    cli_error("modes: cannot create directory %s: %s", dir, lhd_atomic_file_strerror(status, errno));
+    return status;
+  }
+  export_files x = {.dir = lhd_output_dir_staging(od), .name = "", .err = 0};
+  status = cli_write_matrix_csv(staged(&x, "M.csv"), model->M, n, n);
+  if (!status) status = cli_write_matrix_csv(staged(&x, "K.csv"), model->K, n, n);
+  if (!status) status = cli_write_matrix_csv(staged(&x, "C.csv"), model->C, n, n);
   if (!status && model->n_contacts) {
-    status = cli_write_matrix_csv(cli_join_path(path, sizeof path, dir, "Bk.csv"), model->Bk, n,
-                                  model->n_contacts);
+    status = cli_write_matrix_csv(staged(&x, "Bk.csv"), model->Bk, n, model->n_contacts);
     if (!status)
-      status = cli_write_matrix_csv(cli_join_path(path, sizeof path, dir, "Bc.csv"), model->Bc,
-                                    n, model->n_contacts);
+      status = cli_write_matrix_csv(staged(&x, "Bc.csv"), model->Bc, n, model->n_contacts);
   }
   if (!status)
-    status = cli_write_matrix_csv(cli_join_path(path, sizeof path, dir, "gravity.csv"),
-                                  model->gravity_force, n, 1);
-  if (!status) status = write_dofs(cli_join_path(path, sizeof path, dir, "dofs.csv"), model);
-  if (!status)
-    status = write_point_maps(cli_join_path(path, sizeof path, dir, "point_maps.csv"), veh, model);
+    status = cli_write_matrix_csv(staged(&x, "gravity.csv"), model->gravity_force, n, 1);
+  if (!status) status = write_dofs(staged(&x, "dofs.csv"), model);
+  if (!status) status = write_point_maps(staged(&x, "point_maps.csv"), veh, model);
   if (!status && model->n_forces)
-    status = cli_write_matrix_csv(cli_join_path(path, sizeof path, dir, "Bf.csv"), model->Bf, n,
-                                  model->n_forces);
-  if (!status) status = export_state_space(dir, veh, model, speed, path, sizeof path);
-  if (status) cli_error("modes: cannot write %s: %s", path, lhd_strerror(status));
+    status = cli_write_matrix_csv(staged(&x, "Bf.csv"), model->Bf, n, model->n_forces);
+  x.err = errno;
+  if (!status) status = export_state_space(&x, veh, model, speed);
+  if (status) {
+    cli_error("modes: cannot write %s/%s: %s", dir, x.name, lhd_atomic_file_strerror(status, x.err));
+    lhd_output_dir_abort(od);
+    return status;
+  }
+  if ((status = lhd_output_dir_commit(od)))
+    cli_error("modes: cannot replace %s: %s", dir, lhd_atomic_file_strerror(status, errno));
   return status;
 }
 

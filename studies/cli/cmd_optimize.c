@@ -1,6 +1,7 @@
 /* lhdopt optimize - NLopt search of seat, cab-mount and suspension parameters over a study's
  * ensemble: the best design for the primary objective and the Pareto front against the second. */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -16,6 +17,7 @@
 #include "lhd_error.h"
 #include "lhd_json.h"
 #include "lhd_optimization_file.h"
+#include "lhd_output_dir.h"
 
 static const char usage_text[] =
     "usage: lhdopt optimize STUDY.yaml [--out DIR] [--threads N] [--seed S]\n\n"
@@ -48,7 +50,7 @@ typedef struct {
   history_row *rows;
   size_t n_rows, cap;
   int out_of_memory;
-  int progress;      /* stderr is a terminal */
+  cli_progress progress;
   double started_s;
   double best_feasible;
 } run_context;
@@ -95,10 +97,10 @@ static void record(void *user, size_t run, const double *u, const double f[2], c
     feasible = g[j] <= rc->opt->settings.feasibility_tol;
   /* any feasible point seen so far (a sweep point's f1 bound is not checked here) */
   if (feasible) rc->best_feasible = fmin(rc->best_feasible, f[0] * rc->f_base[0]);
-  if (rc->progress && rc->n_rows % 10 == 0)
-    fprintf(stderr, "\roptimize: run %zu of %zu, %zu evaluations, %.1f s, best feasible %s %.5g   ",
-            run + 1, rc->opt->pareto_points + 2, rc->n_rows, now_s() - rc->started_s,
-            rc->opt->problem.objectives[0].column, rc->best_feasible);
+  cli_progress_update(&rc->progress,
+                      "optimize: run %zu of %zu, %zu evaluations, %.1f s, best feasible %s %.5g",
+                      run + 1, rc->opt->pareto_points + 2, rc->n_rows, now_s() - rc->started_s,
+                      rc->opt->problem.objectives[0].column, rc->best_feasible);
 }
 
 /* ---- writers */
@@ -347,17 +349,16 @@ static void print_report(const results *res, const char *out_dir) {
 
 typedef int (*writer_fn)(FILE *out, const results *res);
 
-static int write_file(const char *dir, const char *name, writer_fn fn, const results *res) {
+/* Stage one file of the output folder; reports its own error. */
+static int write_file(lhd_output_dir *od, const char *name, writer_fn fn, const results *res) {
   char path[4096];
   lhd_atomic_file *file;
-  cli_join_path(path, sizeof path, dir, name);
-  int status = lhd_atomic_file_open(path, &file);
-  if (!status) {
-    status = fn(lhd_atomic_file_stream(file), res);
-    if (status) lhd_atomic_file_abort(file);
-    else status = lhd_atomic_file_commit(file);
-  }
-  if (status) cli_error("optimize: cannot write %s: %s", path, lhd_strerror(status));
+  int status = lhd_output_dir_path(od, name, path, sizeof path);
+  if (!status) status = lhd_atomic_file_open(path, &file);
+  if (!status) status = lhd_atomic_file_finish(file, fn(lhd_atomic_file_stream(file), res));
+  if (status)
+    cli_error("optimize: cannot write %s/%s: %s", lhd_output_dir_target(od), name,
+              lhd_atomic_file_strerror(status, errno));
   return status;
 }
 
@@ -388,8 +389,8 @@ int lhd_cmd_optimize(int argc, char **argv) {
   opt.problem.threads = (int)threads;
   if (seed >= 0) opt.settings.seed = (unsigned long)seed;
 
-  run_context rc = {.opt = &opt, .progress = isatty(STDERR_FILENO), .started_s = now_s(),
-                    .best_feasible = INFINITY};
+  run_context rc = {.opt = &opt, .started_s = now_s(), .best_feasible = INFINITY};
+  cli_progress_start(&rc.progress);
   results res = {.opt = &opt, .rc = &rc, .study = &st};
   int exit_code = LHD_EXIT_FAILURE;
   const lhd_design_problem *p = &opt.problem;
@@ -426,7 +427,7 @@ int lhd_cmd_optimize(int argc, char **argv) {
   sigaction(SIGINT, &sa, &old);
   status = lhd_opt_pareto(&problem, &opt.settings, opt.pareto_points, &res.front, &res.n_front);
   sigaction(SIGINT, &old, NULL);
-  if (rc.progress) fputc('\n', stderr);
+  cli_progress_end(&rc.progress);
   if (status || rc.out_of_memory) {
     cli_error("optimize: %s", lhd_strerror(status ? status : LHD_ENOMEM));
     goto done;
@@ -442,16 +443,25 @@ int lhd_cmd_optimize(int argc, char **argv) {
     lhd_design_evaluate(p, res.front_x[i], &res.front_eval[i], NULL);
     if (res.best == res.n_front || res.front[i].f[0] < res.front[res.best].f[0]) res.best = i;
   }
-  status = lhd_make_directory(out_dir);
+  /* the four files replace the folder together, or not at all */
+  lhd_output_dir *od;
+  status = lhd_output_dir_begin(out_dir, &od);
   if (status) {
-    cli_error("optimize: cannot create directory %s", out_dir);
+    cli_error("optimize: cannot create directory %s: %s", out_dir,
+              lhd_atomic_file_strerror(status, errno));
     goto done;
   }
-  if (write_file(out_dir, "pareto.csv", write_pareto, &res) ||
-      write_file(out_dir, "history.csv", write_history, &res) ||
-      write_file(out_dir, "best.csv", write_best, &res) ||
-      write_file(out_dir, "summary.json", write_summary, &res))
+  if (write_file(od, "pareto.csv", write_pareto, &res) ||
+      write_file(od, "history.csv", write_history, &res) ||
+      write_file(od, "best.csv", write_best, &res) ||
+      write_file(od, "summary.json", write_summary, &res)) {
+    lhd_output_dir_abort(od);
     goto done;
+  }
+  if ((status = lhd_output_dir_commit(od))) {
+    cli_error("optimize: cannot replace %s: %s", out_dir, lhd_atomic_file_strerror(status, errno));
+    goto done;
+  }
 
   print_report(&res, out_dir);
   exit_code = res.best < res.n_front ? LHD_EXIT_OK : LHD_EXIT_FAILURE;

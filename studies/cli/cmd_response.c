@@ -1,5 +1,6 @@
 /* lhdopt response - forced response of a vehicle over a study's scenario ensemble: ISO 2631-1
  * weighted seat r.m.s., constraint outputs, daily exposure A(8) and verdicts. */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,6 +14,7 @@
 #include "lhd_ensemble.h"
 #include "lhd_error.h"
 #include "lhd_json.h"
+#include "lhd_output_dir.h"
 #include "lhd_study_file.h"
 
 static const char usage_text[] =
@@ -30,8 +32,9 @@ static const char usage_text[] =
     "                 Table 6.2 layout: where vibration is amplified or isolated): weighted\n"
     "                 r.m.s. (x, y Wd; z Wk) and unweighted 0.4-100 Hz r.m.s., to stdout and\n"
     "                 DIR/bodies.csv\n\n"
-    "STUDY may name a bundled study (default.yaml). Scenarios that fail are reported in a\n"
-    "status column; the exposure is then not computed and the exit status is 1.\n";
+    "STUDY may name a bundled study (default.yaml). Scenarios that fail are reported on\n"
+    "stderr and in the table's status column; the exposure is then not computed, nothing is\n"
+    "written to DIR and the exit status is 1. DIR is replaced as a whole on success.\n";
 
 /* ---- scenarios.csv */
 static void write_scenarios_csv(FILE *out, const lhd_study *st, const lhd_ensemble_result *r) {
@@ -71,9 +74,10 @@ static int write_psd_csv(FILE *out, const lhd_study *st, const lhd_ensemble_resu
     const lhd_scenario *sc = &st->ensemble.scenarios[s];
     lhd_model model;
     int status = lhd_model_assemble(&st->vehicle, sc->load_case, &model, NULL, 0);
+    if (status) return status; /* nothing assembled, nothing to free */
     lhd_response_input in = {.speed_m_s = sc->speed_m_s, .road = &sc->road,
                              .force_scale = sc->force_scale};
-    if (!status) status = lhd_response_psd(&st->vehicle, &model, &in, freq, PSD_POINTS, psd);
+    status = lhd_response_psd(&st->vehicle, &model, &in, freq, PSD_POINTS, psd);
     lhd_model_free(&model);
     if (status) return status;
     for (size_t k = 0; k < PSD_POINTS; k++) {
@@ -260,7 +264,9 @@ static int body_table_compute(const lhd_study *st, const lhd_ensemble_result *r,
   for (size_t s = 0; s < ns; s++) {
     const lhd_scenario *sc = &st->ensemble.scenarios[s];
     lhd_model m;
+    memset(&m, 0, sizeof m);
     int status = r->status[s] ? r->status[s] : lhd_model_assemble(v, sc->load_case, &m, NULL, 0);
+    int assembled = !status; /* the model is freed only when it was assembled */
     lhd_response_input in = {.speed_m_s = sc->speed_m_s, .road = &sc->road,
                              .force_scale = sc->force_scale};
     for (size_t b = 0; b < np && !status; b++) {
@@ -272,7 +278,7 @@ static int body_table_compute(const lhd_study *st, const lhd_ensemble_result *r,
       if (!status)
         status = lhd_body_response_band(v, &m, body, row, &in, 0.4, 100.0, 50, row + 6, weighted);
     }
-    if (!r->status[s]) lhd_model_free(&m);
+    if (assembled) lhd_model_free(&m);
     t->status[s] = status;
   }
   return LHD_OK;
@@ -329,18 +335,49 @@ static int psd_writer(FILE *out, const lhd_study *st, const lhd_ensemble_result 
   return write_psd_csv(out, st, r);
 }
 
-static int write_output(const char *dir, const char *name, file_writer writer,
+/* Stage one file of the output folder; reports its own error. */
+static int write_output(lhd_output_dir *od, const char *name, file_writer writer,
                         const lhd_study *st, const lhd_ensemble_result *r, const char *method) {
   char path[4096];
   lhd_atomic_file *file;
-  cli_join_path(path, sizeof path, dir, name);
-  int status = lhd_atomic_file_open(path, &file);
-  if (!status) {
-    status = writer(lhd_atomic_file_stream(file), st, r, method);
-    if (status) lhd_atomic_file_abort(file);
-    else status = lhd_atomic_file_commit(file);
+  int status = lhd_output_dir_path(od, name, path, sizeof path);
+  if (!status) status = lhd_atomic_file_open(path, &file);
+  if (!status) status = lhd_atomic_file_finish(file, writer(lhd_atomic_file_stream(file), st, r, method));
+  if (status)
+    cli_error("response: cannot write %s/%s: %s", lhd_output_dir_target(od), name,
+              lhd_atomic_file_strerror(status, errno));
+  return status;
+}
+
+/* The output folder: every file or none, and none when a scenario failed. */
+static int write_outputs(const char *out_dir, const lhd_study *st, const lhd_ensemble_result *r,
+                         const char *method, const body_table *bt) {
+  lhd_output_dir *od;
+  int status = lhd_output_dir_begin(out_dir, &od);
+  if (status) {
+    cli_error("response: cannot create directory %s: %s", out_dir,
+              lhd_atomic_file_strerror(status, errno));
+    return status;
   }
-  if (status) cli_error("response: cannot write %s: %s", path, lhd_strerror(status));
+  status = write_output(od, "scenarios.csv", scenarios_writer, st, r, method);
+  if (!status) status = write_output(od, "psd.csv", psd_writer, st, r, method);
+  if (!status) status = write_output(od, "summary.json", write_summary_json, st, r, method);
+  if (!status && bt->values) {
+    char path[4096];
+    lhd_atomic_file *af;
+    status = lhd_output_dir_path(od, "bodies.csv", path, sizeof path);
+    if (!status) status = lhd_atomic_file_open(path, &af);
+    if (!status) status = lhd_atomic_file_finish(af, bodies_writer_fn(lhd_atomic_file_stream(af), st, bt, r));
+    if (status)
+      cli_error("response: cannot write %s/bodies.csv: %s", out_dir,
+                lhd_atomic_file_strerror(status, errno));
+  }
+  if (status) {
+    lhd_output_dir_abort(od);
+    return status;
+  }
+  if ((status = lhd_output_dir_commit(od)))
+    cli_error("response: cannot replace %s: %s", out_dir, lhd_atomic_file_strerror(status, errno));
   return status;
 }
 
@@ -399,32 +436,22 @@ int lhd_cmd_response(int argc, char **argv) {
     lhd_study_free(&st);
     return LHD_EXIT_FAILURE;
   }
+  int scenario_failed = !r.exposure_valid;
   for (size_t s = 0; s < r.n_scenarios; s++)
-    if (r.status[s])
+    if (r.status[s]) {
+      scenario_failed = 1;
       cli_error("response: scenario %s: %s", st.ensemble.scenarios[s].name,
                 lhd_strerror(r.status[s]));
-  if (out_dir) {
-    status = lhd_make_directory(out_dir);
-    if (status) cli_error("response: cannot create directory %s", out_dir);
-    if (!status) status = write_output(out_dir, "scenarios.csv", scenarios_writer, &st, &r, method_name);
-    if (!status) status = write_output(out_dir, "psd.csv", psd_writer, &st, &r, method_name);
-    if (!status) status = write_output(out_dir, "summary.json", write_summary_json, &st, &r, method_name);
-  }
+    }
   body_table bt = {0, NULL, NULL};
-  if (!status && bodies) {
+  if (bodies) {
     status = body_table_compute(&st, &r, &bt);
     if (status) cli_error("response: %s", lhd_strerror(status));
-    if (!status && out_dir) {
-      char path[4096];
-      lhd_atomic_file *af;
-      cli_join_path(path, sizeof path, out_dir, "bodies.csv");
-      status = lhd_atomic_file_open(path, &af);
-      if (!status) {
-        status = bodies_writer_fn(lhd_atomic_file_stream(af), &st, &bt, &r);
-        status = status ? (lhd_atomic_file_abort(af), status) : lhd_atomic_file_commit(af);
-      }
-      if (status) cli_error("response: cannot write %s: %s", path, lhd_strerror(status));
-    }
+  }
+  /* a failed run writes nothing: the folder only when every scenario was evaluated */
+  if (!status && out_dir) {
+    if (scenario_failed) cli_error("response: nothing written to %s: a scenario failed", out_dir);
+    else status = write_outputs(out_dir, &st, &r, method_name, &bt);
   }
   if (!status) {
     if (json) status = write_summary_json(stdout, &st, &r, method_name);
@@ -435,7 +462,7 @@ int lhd_cmd_response(int argc, char **argv) {
   }
   free(bt.values);
   free(bt.status);
-  int failed = status || !r.exposure_valid;
+  int failed = status || scenario_failed;
   lhd_ensemble_result_free(&r);
   lhd_study_free(&st);
   return failed ? LHD_EXIT_FAILURE : LHD_EXIT_OK;

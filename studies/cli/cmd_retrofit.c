@@ -2,6 +2,7 @@
  * continuous optimum within bounds and/or the best entry of a catalogue of seat suspensions,
  * subject to the seat-travel constraint, with A(8) and VDV(8) before and after. */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,6 +14,7 @@
 #include "lhd_csv.h"
 #include "lhd_error.h"
 #include "lhd_optimization_file.h"
+#include "lhd_output_dir.h"
 
 static const char usage_text[] =
     "usage: lhdopt retrofit STUDY.yaml [--out DIR] [--threads N]\n\n"
@@ -251,19 +253,27 @@ int lhd_cmd_retrofit(int argc, char **argv) {
     }
     n++;
   }
-  if (lhd_make_directory(out_dir)) {
-    cli_error("retrofit: cannot create directory %s", out_dir);
+  /* retrofit.csv replaces the folder as a whole (lhd_output_dir.h) */
+  lhd_output_dir *od;
+  int status = lhd_output_dir_begin(out_dir, &od);
+  if (status) {
+    cli_error("retrofit: cannot create directory %s: %s", out_dir,
+              lhd_atomic_file_strerror(status, errno));
     goto done;
   }
   lhd_atomic_file *af;
   cli_join_path(path, sizeof path, out_dir, "retrofit.csv");
-  int status = lhd_atomic_file_open(path, &af);
-  if (!status) {
-    status = write_csv(lhd_atomic_file_stream(af), opts, n, base, rs.sigma);
-    status = status ? (lhd_atomic_file_abort(af), status) : lhd_atomic_file_commit(af);
-  }
+  char staged[4200];
+  status = lhd_output_dir_path(od, "retrofit.csv", staged, sizeof staged);
+  if (!status) status = lhd_atomic_file_open(staged, &af);
+  if (!status) status = lhd_atomic_file_finish(af, write_csv(lhd_atomic_file_stream(af), opts, n, base, rs.sigma));
   if (status) {
-    cli_error("retrofit: cannot write %s: %s", path, lhd_strerror(status));
+    cli_error("retrofit: cannot write %s: %s", path, lhd_atomic_file_strerror(status, errno));
+    lhd_output_dir_abort(od);
+    goto done;
+  }
+  if ((status = lhd_output_dir_commit(od))) {
+    cli_error("retrofit: cannot replace %s: %s", out_dir, lhd_atomic_file_strerror(status, errno));
     goto done;
   }
   /* recommendation: the feasible option with the lowest A(8) */

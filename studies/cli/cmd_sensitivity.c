@@ -1,6 +1,7 @@
 /* lhdopt sensitivity - one-at-a-time sweeps, Morris elementary effects and Sobol indices of a
  * study output (e.g. A(8)) with respect to its variables, resumable through the journal. */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,6 +13,7 @@
 #include "lhd_csv.h"
 #include "lhd_error.h"
 #include "lhd_optimization_file.h"
+#include "lhd_output_dir.h"
 #include "lhd_sensitivity.h"
 #include "plan_eval.h"
 
@@ -22,8 +24,9 @@ static const char usage_text[] =
     "Morris elementary effects (mu*, sigma) and Sobol first-order and total indices\n"
     "(Saltelli 2010 / Jansen 1999 estimators, bootstrap 95 % intervals); DIR/sensitivity.csv\n"
     "and a ranked summary on stdout.\n\n"
-    "  --out DIR    output directory (default out/<study name>-sensitivity); DIR/journal.txt\n"
-    "               makes a killed run resume without repeating a design\n"
+    "  --out DIR    output directory (default out/<study name>-sensitivity), replaced as a\n"
+    "               whole when the run succeeds; DIR/journal.txt is kept and makes a killed\n"
+    "               run resume without repeating a design\n"
     "  --threads N  OpenMP threads across designs (results do not depend on N)\n";
 
 /* Unit-cube points -> physical designs. */
@@ -44,12 +47,10 @@ static void to_physical(const lhd_design_problem *p, const double *unit, size_t 
   }
 }
 
-/* Index of the analysed quantity in a plan_result row. */
+/* Index of the analysed quantity in a plan_result row (the study file checked the name). */
 static size_t output_index(const lhd_sensitivity_study *s) {
-  static const char *const metrics[PLAN_METRICS] = {"a8", "a8_vector", "a8_x", "a8_y", "a8_z",
-                                                    "vdv8", "worst_av"};
-  for (size_t k = 0; k < PLAN_METRICS; k++)
-    if (!strcmp(metrics[k], s->output)) return k;
+  const lhd_metric_info *m = lhd_metric_lookup(s->output);
+  if (m && (size_t)m->kind < PLAN_METRICS) return (size_t)m->kind;
   for (size_t j = 0; j < s->problem.n_constraints; j++)
     if (!strcmp(s->problem.constraints[j].name, s->output)) return PLAN_METRICS + j;
   return 0;
@@ -166,6 +167,7 @@ int lhd_cmd_sensitivity(int argc, char **argv) {
   size_t nv = p->n_vars, evaluated = 0;
   int exit_code = LHD_EXIT_FAILURE, status = LHD_OK;
   uint64_t hash;
+  lhd_output_dir *od = NULL;
   var_result *vr = calloc(nv, sizeof *vr);
   size_t n_oat = s.run_oat ? nv * s.oat_points : 0;
   size_t n_morris = s.run_morris ? s.morris_trajectories * (nv + 1) : 0;
@@ -179,8 +181,16 @@ int lhd_cmd_sensitivity(int argc, char **argv) {
     cli_error("sensitivity: out of memory");
     goto done;
   }
-  if (plan_study_hash(file, st.vehicle_path, &hash) || lhd_make_directory(out_dir)) {
-    cli_error("sensitivity: cannot read the study or create %s", out_dir);
+  if (plan_study_hash(file, st.vehicle_path, &hash)) {
+    cli_error("sensitivity: cannot read %s", file);
+    goto done;
+  }
+  /* the CSV files are staged and replace the folder on success; the journal is live in DIR
+     itself (it must survive a kill) and is carried over into the new folder (lhd_output_dir.h) */
+  if ((status = lhd_output_dir_begin(out_dir, &od)) || (status = lhd_make_directory(out_dir)) ||
+      (status = lhd_output_dir_keep(od, "journal.txt"))) {
+    cli_error("sensitivity: cannot create directory %s: %s", out_dir,
+              lhd_atomic_file_strerror(status, errno));
     goto done;
   }
   cli_join_path(journal, sizeof journal, out_dir, "journal.txt");
@@ -241,22 +251,25 @@ int lhd_cmd_sensitivity(int argc, char **argv) {
     goto done;
   }
   lhd_atomic_file *af;
-  cli_join_path(path, sizeof path, out_dir, "sensitivity.csv");
-  status = lhd_atomic_file_open(path, &af);
-  if (!status) {
-    status = write_sensitivity_csv(lhd_atomic_file_stream(af), &s, vr);
-    status = status ? (lhd_atomic_file_abort(af), status) : lhd_atomic_file_commit(af);
-  }
+  const char *name = "sensitivity.csv";
+  status = lhd_output_dir_path(od, name, path, sizeof path);
+  if (!status) status = lhd_atomic_file_open(path, &af);
+  if (!status) status = lhd_atomic_file_finish(af, write_sensitivity_csv(lhd_atomic_file_stream(af), &s, vr));
   if (!status && s.run_oat) {
-    cli_join_path(path, sizeof path, out_dir, "oat.csv");
-    status = lhd_atomic_file_open(path, &af);
-    if (!status) {
-      status = write_oat_csv(lhd_atomic_file_stream(af), &s, oat_x, oat_f);
-      status = status ? (lhd_atomic_file_abort(af), status) : lhd_atomic_file_commit(af);
-    }
+    name = "oat.csv";
+    status = lhd_output_dir_path(od, name, path, sizeof path);
+    if (!status) status = lhd_atomic_file_open(path, &af);
+    if (!status) status = lhd_atomic_file_finish(af, write_oat_csv(lhd_atomic_file_stream(af), &s, oat_x, oat_f));
   }
   if (status) {
-    cli_error("sensitivity: cannot write %s: %s", path, lhd_strerror(status));
+    cli_error("sensitivity: cannot write %s/%s: %s", out_dir, name,
+              lhd_atomic_file_strerror(status, errno));
+    goto done;
+  }
+  status = lhd_output_dir_commit(od);
+  od = NULL;
+  if (status) {
+    cli_error("sensitivity: cannot replace %s: %s", out_dir, lhd_atomic_file_strerror(status, errno));
     goto done;
   }
   /* ranked summary */
@@ -290,6 +303,7 @@ int lhd_cmd_sensitivity(int argc, char **argv) {
          key == 2 ? "the total Sobol index" : key == 1 ? "Morris mu*" : "the OAT range", out_dir);
   exit_code = LHD_EXIT_OK;
 done:
+  lhd_output_dir_abort(od);
   free(vr);
   free(unit);
   free(x);

@@ -7,7 +7,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli_util.h"
@@ -17,6 +16,7 @@
 #include "lhd_error.h"
 #include "lhd_json.h"
 #include "lhd_model.h"
+#include "lhd_output_dir.h"
 #include "lhd_profile.h"
 #include "lhd_simulate.h"
 #include "lhd_simulation_file.h"
@@ -40,16 +40,15 @@ static const char usage_text[] =
     "  --seed N         road and operating-force seed, 0 <= N <= 2^53 (default:\n"
     "                   simulation.seed, else 1)\n"
     "  --out DIR        write DIR/timeseries.csv (t_s, seat ax/ay/az_m_per_s2, end-stop travel\n"
-    "                   and force, tyre loads) and DIR/metrics.json\n\n"
+    "                   and force, tyre loads) and DIR/metrics.json; DIR is replaced as a\n"
+    "                   whole on success and left as it was on a failure\n\n"
     "STUDY may name a bundled study (default.yaml). Accelerations exclude gravity. Progress\n"
-    "goes to stderr when it is a terminal. Exit 0 ok, 1 failure (bad input, integrator\n"
-    "failure: its time and reason are reported, no files are left), 2 usage error.\n";
+    "goes to stderr (live on a terminal, a line every 10 s otherwise). Exit 0 ok, 1 failure\n"
+    "(bad input, integrator failure: its time and reason are reported, no files are left), 2\n"
+    "usage error.\n";
 
 static const char *const axis_names[LHD_WBV_AXES] = {"x", "y", "z"};
-static const enum lhd_weighting axis_weighting[LHD_WBV_AXES] = {
-    LHD_WEIGHTING_WD, LHD_WEIGHTING_WD, LHD_WEIGHTING_WK};
-static const double axis_k[LHD_WBV_AXES] = {LHD_WBV_K_HEALTH_X, LHD_WBV_K_HEALTH_Y,
-                                            LHD_WBV_K_HEALTH_Z};
+
 
 typedef struct {
   const char *study_path, *scenario, *out_dir;
@@ -118,7 +117,7 @@ typedef struct {
   lhd_simulate_result res;
   size_t *stop_impacts;
   FILE *csv;           /* timeseries stream or NULL */
-  int progress;        /* stderr is a terminal */
+  cli_progress progress;
   lhd_wbv_exposure exposure;
 } run;
 
@@ -143,10 +142,9 @@ static int on_sample(const lhd_simulate_sample *smp, void *user) {
 }
 
 static void on_progress(double t, double duration, void *user) {
-  (void)user;
-  fprintf(stderr, "\rlhdopt: simulate: %.1f / %.1f s (%3.0f %%)", t, duration,
-          100.0 * t / duration);
-  fflush(stderr);
+  run *r = user;
+  cli_progress_update(&r->progress, "simulate: %.1f / %.1f s (%3.0f %%)", t, duration,
+                      100.0 * t / duration);
 }
 
 static void csv_header(const run *r, FILE *out) {
@@ -202,11 +200,11 @@ static int write_metrics(const run *r, FILE *out) {
   json_ks(&j, "time", "s");
   json_ks(&j, "gravity", "excluded");
   lhd_json_object_end(&j);
-  lhd_wbv_json_axes(&j, res->axis, axis_weighting, axis_k, r->exposure.a8_axis_m_s2,
+  lhd_wbv_json_axes(&j, res->axis, lhd_wbv_health_weighting, lhd_wbv_health_k, r->exposure.a8_axis_m_s2,
                     r->exposure.vdv_axis_m_s175);
   double aw[LHD_WBV_AXES];
   for (int a = 0; a < LHD_WBV_AXES; a++) aw[a] = res->axis[a].weighted_rms_m_s2;
-  json_kv(&j, "vector_sum", lhd_wbv_vector_sum(aw, axis_k));
+  json_kv(&j, "vector_sum", lhd_wbv_vector_sum(aw, lhd_wbv_health_k));
   json_kv(&j, "a8", r->exposure.a8_m_s2);
   json_ks(&j, "a8_axis", axis_names[r->exposure.a8_axis]);
   json_kv(&j, "vdv8", r->exposure.vdv_m_s175);
@@ -310,7 +308,7 @@ static void print_summary(const run *r) {
   for (int a = 0; a < LHD_WBV_AXES; a++) {
     const lhd_wbv_axis_metrics *m = &res->axis[a];
     printf("%-4s %-4s %4.1f %10.4f %10.4f %10.4f %8.3f %10.4f %10.4f\n", axis_names[a],
-           lhd_weighting_name(axis_weighting[a]), axis_k[a], m->rms_m_s2, m->weighted_rms_m_s2,
+           lhd_weighting_name((enum lhd_weighting)lhd_wbv_health_weighting[a]), lhd_wbv_health_k[a], m->rms_m_s2, m->weighted_rms_m_s2,
            m->peak_m_s2, m->crest_factor, m->vdv_m_s175, m->mtvv_m_s2);
   }
   printf("(m/s^2, gravity excluded; VDV m/s^1.75)\n\n");
@@ -437,15 +435,11 @@ static int prepare(const options *o, run *r) {
   c->atol = r->spec.atol;
   c->on_sample = on_sample;
   c->sample_user = r;
-  r->progress = isatty(STDERR_FILENO);
-  c->on_progress = r->progress ? on_progress : NULL;
+  cli_progress_start(&r->progress);
+  c->on_progress = on_progress;
+  c->progress_user = r;
   r->res.stop_impacts = r->stop_impacts;
   return LHD_EXIT_OK;
-}
-
-/* Remove an output directory this run created, if it is still empty. */
-static void remove_if_created(const char *dir, int created) {
-  if (dir && created) rmdir(dir);
 }
 
 int lhd_cmd_simulate(int argc, char **argv) {
@@ -466,23 +460,26 @@ int lhd_cmd_simulate(int argc, char **argv) {
     run_free(&r);
     return LHD_EXIT_FAILURE;
   }
+  /* both files are staged and replace the folder together (lhd_output_dir.h) */
+  lhd_output_dir *od = NULL;
   lhd_atomic_file *ts = NULL, *mf = NULL;
   char ts_path[4096] = "", mf_path[4096] = "";
-  int created = 0;
   if (o.out_dir) {
-    struct stat sb;
-    created = stat(o.out_dir, &sb) != 0;
-    if (lhd_make_directory(o.out_dir)) {
-      cli_error("simulate: cannot create directory %s", o.out_dir);
+    if ((rc = lhd_output_dir_begin(o.out_dir, &od)) != LHD_OK) {
+      cli_error("simulate: cannot create directory %s: %s", o.out_dir,
+                lhd_atomic_file_strerror(rc, errno));
       lhd_simulate_destroy(sim);
       run_free(&r);
       return LHD_EXIT_FAILURE;
     }
     cli_join_path(ts_path, sizeof ts_path, o.out_dir, "timeseries.csv");
     cli_join_path(mf_path, sizeof mf_path, o.out_dir, "metrics.json");
-    if ((rc = lhd_atomic_file_open(ts_path, &ts)) != LHD_OK) {
-      cli_error("simulate: cannot write %s: %s", ts_path, lhd_strerror(rc));
-      remove_if_created(o.out_dir, created);
+    char staged[4096];
+    rc = lhd_output_dir_path(od, "timeseries.csv", staged, sizeof staged);
+    if (!rc) rc = lhd_atomic_file_open(staged, &ts);
+    if (rc) {
+      cli_error("simulate: cannot write %s: %s", ts_path, lhd_atomic_file_strerror(rc, errno));
+      lhd_output_dir_abort(od);
       lhd_simulate_destroy(sim);
       run_free(&r);
       return LHD_EXIT_FAILURE;
@@ -491,16 +488,19 @@ int lhd_cmd_simulate(int argc, char **argv) {
     csv_header(&r, r.csv);
   }
   rc = lhd_simulate_run(sim, &r.res);
-  if (r.progress) fputc('\n', stderr);
+  cli_progress_end(&r.progress);
   lhd_simulate_destroy(sim);
   if (rc) {
-    if (rc == LHD_EINTERRUPTED && r.csv && ferror(r.csv))
-      cli_error("simulate: writing %s failed", ts_path);
-    else
+    if (rc == LHD_EINTERRUPTED && r.csv && ferror(r.csv)) {
+      /* the commit of a stream in error fails and names the system cause */
+      rc = lhd_atomic_file_finish(ts, LHD_EIO);
+      cli_error("simulate: cannot write %s: %s", ts_path, lhd_atomic_file_strerror(rc, errno));
+    } else {
       cli_error("simulate: scenario %s: %s (%s)", r.sc->name,
                 r.res.message[0] ? r.res.message : lhd_strerror(rc), lhd_strerror_name(rc));
-    lhd_atomic_file_abort(ts);
-    remove_if_created(o.out_dir, created);
+      lhd_atomic_file_abort(ts);
+    }
+    lhd_output_dir_abort(od);
     run_free(&r);
     return LHD_EXIT_FAILURE;
   }
@@ -511,33 +511,32 @@ int lhd_cmd_simulate(int argc, char **argv) {
     phase.aw_m_s2[a] = r.res.axis[a].weighted_rms_m_s2;
     phase.vdv_m_s175[a] = r.res.axis[a].vdv_m_s175;
   }
-  if ((rc = lhd_wbv_exposure_compute(&phase, 1, axis_k, &r.exposure)) != LHD_OK) {
+  if ((rc = lhd_wbv_exposure_compute(&phase, 1, lhd_wbv_health_k, &r.exposure)) != LHD_OK) {
     cli_error("simulate: exposure: %s", lhd_strerror(rc));
     lhd_atomic_file_abort(ts);
-    remove_if_created(o.out_dir, created);
+    lhd_output_dir_abort(od);
     run_free(&r);
     return LHD_EXIT_FAILURE;
   }
   if (o.out_dir) {
-    rc = lhd_atomic_file_open(mf_path, &mf);
-    if (!rc) rc = write_metrics(&r, lhd_atomic_file_stream(mf));
-    if (rc) {
-      cli_error("simulate: cannot write %s: %s", mf_path, lhd_strerror(rc));
-      lhd_atomic_file_abort(mf);
-      lhd_atomic_file_abort(ts);
-      remove_if_created(o.out_dir, created);
-      run_free(&r);
-      return LHD_EXIT_FAILURE;
-    }
+    const char *failed_path = ts_path;
+    r.csv = NULL;
     rc = lhd_atomic_file_commit(ts);
+    if (!rc) {
+      char staged[4096];
+      failed_path = mf_path;
+      rc = lhd_output_dir_path(od, "metrics.json", staged, sizeof staged);
+      if (!rc) rc = lhd_atomic_file_open(staged, &mf);
+      if (!rc) rc = lhd_atomic_file_finish(mf, write_metrics(&r, lhd_atomic_file_stream(mf)));
+    }
     if (rc) {
-      cli_error("simulate: cannot write %s: %s", ts_path, lhd_strerror(rc));
-      lhd_atomic_file_abort(mf);
+      cli_error("simulate: cannot write %s: %s", failed_path, lhd_atomic_file_strerror(rc, errno));
+      lhd_output_dir_abort(od);
       run_free(&r);
       return LHD_EXIT_FAILURE;
     }
-    if ((rc = lhd_atomic_file_commit(mf)) != LHD_OK) {
-      cli_error("simulate: cannot write %s: %s", mf_path, lhd_strerror(rc));
+    if ((rc = lhd_output_dir_commit(od)) != LHD_OK) {
+      cli_error("simulate: cannot replace %s: %s", o.out_dir, lhd_atomic_file_strerror(rc, errno));
       run_free(&r);
       return LHD_EXIT_FAILURE;
     }

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_util.h"
 #include "commands.h"
 #include "lhd_accel_csv.h"
 #include "lhd_error.h"
@@ -44,10 +45,6 @@ typedef struct {
 } options;
 
 static const char *const axis_names[LHD_WBV_AXES] = {"x", "y", "z"};
-static const enum lhd_weighting axis_weighting[LHD_WBV_AXES] = {
-    LHD_WEIGHTING_WD, LHD_WEIGHTING_WD, LHD_WEIGHTING_WK};
-static const double axis_k[LHD_WBV_AXES] = {LHD_WBV_K_HEALTH_X, LHD_WBV_K_HEALTH_Y,
-                                            LHD_WBV_K_HEALTH_Z};
 
 static int usage_error(const char *fmt, const char *arg) {
   fputs("lhdopt: wbv: ", stderr);
@@ -147,8 +144,8 @@ typedef struct {
 static int evaluate(const options *o, evaluation *ev) {
   double min_rate = 0.0;
   for (int j = 0; j < LHD_WBV_AXES; j++)
-    if (lhd_weighting_min_rate(axis_weighting[j]) > min_rate)
-      min_rate = lhd_weighting_min_rate(axis_weighting[j]);
+    if (lhd_weighting_min_rate((enum lhd_weighting)lhd_wbv_health_weighting[j]) > min_rate)
+      min_rate = lhd_weighting_min_rate((enum lhd_weighting)lhd_wbv_health_weighting[j]);
   lhd_accel_csv_options ropt = {o->rate_hz, min_rate};
   lhd_accel_csv_diag diag;
   lhd_accel_csv *reader = NULL;
@@ -161,7 +158,7 @@ static int evaluate(const options *o, evaluation *ev) {
   }
   ev->rate_hz = lhd_accel_csv_rate(reader);
   for (int j = 0; j < LHD_WBV_AXES; j++) {
-    lhd_wbv_axis_config cfg = {axis_weighting[j], true, ev->rate_hz, 1.0};
+    lhd_wbv_axis_config cfg = {(enum lhd_weighting)lhd_wbv_health_weighting[j], true, ev->rate_hz, 1.0};
     if ((rc = lhd_wbv_axis_create(&cfg, &axes[j])) != LHD_OK) {
       fprintf(stderr, "lhdopt: wbv: %s: cannot evaluate at %g Hz: %s\n", o->path, ev->rate_hz,
               lhd_strerror(rc));
@@ -173,21 +170,32 @@ static int evaluate(const options *o, evaluation *ev) {
     fputs("lhdopt: wbv: out of memory\n", stderr);
     goto done;
   }
+  /* a day-long log takes a while: progress (live on a terminal after 1 s, else every 10 s) */
+  cli_progress progress;
+  cli_progress_start(&progress);
+  progress.tty_delay_s = 1.0;
   for (;;) {
     size_t n;
     rc = lhd_accel_csv_read(reader, buf, buf + CHUNK, buf + 2 * CHUNK, CHUNK, &n, &diag);
     if (rc != LHD_OK) {
+      cli_progress_end(&progress);
       fprintf(stderr, "lhdopt: %s\n", diag.message);
       goto done;
     }
     if (n == 0) break;
     for (int j = 0; j < LHD_WBV_AXES; j++) {
       if ((rc = lhd_wbv_axis_feed(axes[j], buf + (size_t)j * CHUNK, n)) != LHD_OK) {
+        cli_progress_end(&progress);
         fprintf(stderr, "lhdopt: wbv: %s: %s\n", o->path, lhd_strerror(rc));
         goto done;
       }
     }
+    size_t rows = lhd_accel_csv_rows(reader);
+    cli_progress_update(&progress, "wbv: %s: %zu samples read (%.0f s of signal), %.0f s",
+                        o->path, rows, (double)rows / ev->rate_hz,
+                        cli_progress_elapsed(&progress));
   }
+  cli_progress_end(&progress);
   ev->samples = lhd_accel_csv_rows(reader);
   ev->measured_s = (double)ev->samples / ev->rate_hz;
   if (ev->samples == 0) {
@@ -212,13 +220,13 @@ static int evaluate(const options *o, evaluation *ev) {
   }
   static const double k_comfort[LHD_WBV_AXES] = {LHD_WBV_K_COMFORT, LHD_WBV_K_COMFORT,
                                                  LHD_WBV_K_COMFORT};
-  if ((rc = lhd_wbv_exposure_compute(&phase, 1, axis_k, &ev->exposure)) != LHD_OK ||
+  if ((rc = lhd_wbv_exposure_compute(&phase, 1, lhd_wbv_health_k, &ev->exposure)) != LHD_OK ||
       (rc = lhd_wbv_eu_assess(&ev->exposure, NULL, &ev->eu)) != LHD_OK ||
       (rc = lhd_wbv_caution_assess(&ev->exposure, &o->caution, &ev->caution)) != LHD_OK) {
     fprintf(stderr, "lhdopt: wbv: %s: %s\n", o->path, lhd_strerror(rc));
     goto done;
   }
-  ev->vector_health = lhd_wbv_vector_sum(aw, axis_k);
+  ev->vector_health = lhd_wbv_vector_sum(aw, lhd_wbv_health_k);
   ev->vector_comfort = lhd_wbv_vector_sum(aw, k_comfort);
   ev->n_comfort = lhd_wbv_comfort_classes(ev->vector_comfort, ev->comfort, 6);
   status = LHD_EXIT_OK;
@@ -239,7 +247,7 @@ static void print_table(const options *o, const evaluation *ev) {
   for (int j = 0; j < LHD_WBV_AXES; j++) {
     const lhd_wbv_axis_metrics *m = &ev->axis[j];
     printf("%-4s %-4s %4.1f %10.4f %10.4f %10.4f %8.3f %10.4f %10.4f %7.3f %7.3f %s\n",
-           axis_names[j], lhd_weighting_name(axis_weighting[j]), axis_k[j], m->rms_m_s2,
+           axis_names[j], lhd_weighting_name((enum lhd_weighting)lhd_wbv_health_weighting[j]), lhd_wbv_health_k[j], m->rms_m_s2,
            m->weighted_rms_m_s2, m->peak_m_s2, m->crest_factor, m->vdv_m_s175, m->mtvv_m_s2,
            m->mtvv_ratio, m->vdv_ratio, m->basic_method_adequate ? "adequate" : "NOT adequate");
   }
@@ -312,8 +320,8 @@ static int print_json(const options *o, const evaluation *ev) {
     const lhd_wbv_axis_metrics *m = &ev->axis[a];
     lhd_json_key(&j, axis_names[a]);
     lhd_json_object_begin(&j);
-    json_ks(&j, "weighting", lhd_weighting_name(axis_weighting[a]));
-    json_kv(&j, "k", axis_k[a]);
+    json_ks(&j, "weighting", lhd_weighting_name((enum lhd_weighting)lhd_wbv_health_weighting[a]));
+    json_kv(&j, "k", lhd_wbv_health_k[a]);
     json_kv(&j, "mean", m->mean_m_s2);
     json_kv(&j, "rms", m->rms_m_s2);
     json_kv(&j, "weighted_rms", m->weighted_rms_m_s2);
@@ -381,17 +389,13 @@ int lhd_cmd_wbv(int argc, char **argv) {
   evaluation ev;
   memset(&ev, 0, sizeof ev);
   if ((st = evaluate(&o, &ev)) != LHD_EXIT_OK) return st;
+  /* a failure to write stdout is reported by main ("cannot write standard output: ...") */
   if (o.format == FORMAT_JSON) {
-    if (print_json(&o, &ev) != LHD_OK) {
-      fputs("lhdopt: wbv: writing the JSON output failed\n", stderr);
-      return LHD_EXIT_FAILURE;
-    }
+    int rc = print_json(&o, &ev);
+    if (rc == LHD_EINVAL) fputs("lhdopt: wbv: internal error: malformed JSON output\n", stderr);
+    if (rc != LHD_OK) return LHD_EXIT_FAILURE;
   } else {
     print_table(&o, &ev);
-  }
-  if (fflush(stdout) != 0) {
-    fputs("lhdopt: wbv: writing the output failed\n", stderr);
-    return LHD_EXIT_FAILURE;
   }
   return LHD_EXIT_OK;
 }

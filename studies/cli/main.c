@@ -1,4 +1,5 @@
 /* lhdopt - command-line driver. A table of {name, fn, help} drives dispatch and usage. */
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -33,8 +34,24 @@ static void usage(FILE *out) {
     fprintf(out, "  %-12s %s\n", commands[i].name, commands[i].help);
 }
 
-int main(int argc, char **argv) {
-  lhd_threads_single_blas(argv); /* one BLAS thread: lhdopt's own threads do the work */
+/* Every path out of main goes through here: flush stdout and check it, so output lost to a
+ * full disk, a closed pipe or /dev/full is an error (exit 1) and not a silent success. A
+ * command's own failure status is kept; the message is printed either way, since a command
+ * whose only problem was writing stdout (the JSON writers) fails without one. */
+static int finish(int status) {
+  errno = 0;
+  int flush_failed = fflush(stdout) != 0;
+  int err = errno;
+  if (flush_failed || ferror(stdout)) {
+    /* the error flag may stem from an earlier write whose errno is gone */
+    fprintf(stderr, "lhdopt: cannot write standard output: %s\n",
+            strerror(flush_failed && err ? err : EIO));
+    return status != LHD_EXIT_OK ? status : LHD_EXIT_FAILURE;
+  }
+  return status;
+}
+
+static int run(int argc, char **argv) {
   if (argc < 2) {
     usage(stderr);
     return LHD_EXIT_USAGE;
@@ -52,4 +69,9 @@ int main(int argc, char **argv) {
   fprintf(stderr, "lhdopt: unknown command '%s'\n", argv[1]);
   usage(stderr);
   return LHD_EXIT_USAGE;
+}
+
+int main(int argc, char **argv) {
+  lhd_threads_single_blas(argv); /* one BLAS thread: lhdopt's own threads do the work */
+  return finish(run(argc, argv));
 }

@@ -13,10 +13,6 @@
 #include "lhd_error.h"
 #include "lhd_journal.h"
 
-const char *const plan_metric_columns[PLAN_METRICS] = {
-    "a8_m_per_s2", "a8_vector_m_per_s2", "a8_x_m_per_s2", "a8_y_m_per_s2", "a8_z_m_per_s2",
-    "vdv8_m_per_s1_75", "worst_av_m_per_s2"};
-
 static double now_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -88,7 +84,9 @@ int plan_evaluate(const char *command, const lhd_design_problem *p, const double
   }
   r.resumed = n - remaining;
   size_t finished = 0;
-  int progress = isatty(STDERR_FILENO), io_failed = 0;
+  int io_failed = 0;
+  cli_progress progress;
+  cli_progress_start(&progress);
   double t0 = now_s();
   int team = threads > 0 ? threads : omp_get_max_threads();
   /* results land by index and the journal is keyed by design, so the outputs do not depend
@@ -103,14 +101,12 @@ int plan_evaluate(const char *command, const lhd_design_problem *p, const double
                              r.status[k] ? 0 : nval))
         io_failed = 1;
       finished++;
-      if (progress) {
-        double t = now_s() - t0, rate = (double)finished / (t > 0 ? t : 1e-9);
-        fprintf(stderr, "\r%s: %zu/%zu designs, %.1f designs/s, ETA %.0f s   ", command,
-                r.resumed + finished, n, rate, (double)(remaining - finished) / rate);
-      }
+      double t = now_s() - t0, rate = (double)finished / (t > 0 ? t : 1e-9);
+      cli_progress_update(&progress, "%s: %zu/%zu designs, %.1f designs/s, ETA %.0f s", command,
+                          r.resumed + finished, n, rate, (double)(remaining - finished) / rate);
     }
   }
-  if (progress && remaining) fputc('\n', stderr);
+  cli_progress_end(&progress);
   r.seconds = now_s() - t0;
   if (io_failed) {
     cli_error("%s: cannot write the journal %s", command, journal_path);

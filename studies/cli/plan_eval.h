@@ -8,9 +8,10 @@
 
 #include "lhd_design_problem.h"
 
-/* Values per design: these metrics, then the problem's constraint values. */
+/* Values per design: the ensemble-wide metrics (kinds 0 .. PLAN_METRICS - 1 of
+ * lhd_metric_info_of: a8 ... worst_av, columns from that table), then the problem's
+ * constraint values. */
 #define PLAN_METRICS 7
-extern const char *const plan_metric_columns[PLAN_METRICS];
 
 typedef struct {
   size_t n;            /* designs */
@@ -26,7 +27,7 @@ int plan_study_hash(const char *study_path, const char *vehicle_path, uint64_t *
 
 /* Evaluate the physical designs plan[n x n_vars], skipping those in the journal at
  * journal_path (created if absent) and appending the others as they finish; progress on
- * stderr when it is a terminal. Prints its own errors ("lhdopt: <command>: ..."). Returns 0
+ * stderr (cli_progress). Prints its own errors ("lhdopt: <command>: ..."). Returns 0
  * or a negative status. */
 int plan_evaluate(const char *command, const lhd_design_problem *problem, const double *plan,
                   size_t n, const char *journal_path, uint64_t study_hash, int threads,

@@ -1,6 +1,6 @@
 # Textbook 2-DOF quarter car: sprung mass on a linear suspension, unsprung mass on a linear tyre.
 # Units SI (kg, m, N/m, N s/m). Used as the reference problem for the closed-form tests
-# (DESIGN.md section 3.5, Gobbi & Mastinu 2001: no tyre damping).
+# (Gobbi & Mastinu 2001: no tyre damping; tests/test_response.c).
 name: quarter-car
 description: >
   Passenger-car quarter car with representative textbook values: sprung 250 kg, unsprung 35 kg,

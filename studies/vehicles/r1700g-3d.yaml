@@ -1,5 +1,5 @@
 # Caterpillar R1700G-class underground loader (LHD): 3-D small-motion model, 28 independent DOF
-# (24 without the optional seated-operator model). Issue 6; DESIGN.md section 3.3.
+# (24 without the optional seated-operator model). docs/architecture.md.
 #
 # Vehicle frame: x forward, y left, z up (ISO 8855); origin on the ground under the front axle.
 # Front axle x = 0, rear axle x = -3.68 m (wheelbase), articulation hitch x = -1.84 m (front and
@@ -162,7 +162,7 @@ connections:
     a: front_axle
     b: road
     point: {value: [0, 0.99, 0], source: "track 1.98 m estimated: overall tyre width 2.65 m minus one 0.67 m tyre (r1700g.csv)"}
-    kz: {value: 1.5e6, source: "assumed 26.5R25 OTR radial tyre, 1.5 MN/m (large OTR tyres 1-2.5 MN/m, DESIGN.md 3.2); as r1700g.yaml"}
+    kz: {value: 1.5e6, source: "assumed 26.5R25 OTR radial tyre, 1.5 MN/m (large OTR tyres 1-2.5 MN/m); as r1700g.yaml"}
     cz: {value: 12000, source: "5 % of critical on the empty corner mass 38500/4 = 9625 kg: 0.05 x 2 sqrt(kz m) (large OTR tyres 5-10 %)"}
     # rolling tyre: carcass springs in series with slip dampers C/v, C = coefficient x static load
     rolling:

@@ -2,7 +2,7 @@
 # Vehicle frame: x forward, y left, z up (ISO 8855); origin on the ground under the front axle,
 # rear axle at x = -3.68 m (wheelbase, reference/r1700g.csv).
 #
-# Physics (DESIGN.md section 3.3): no axle suspension - tyres are the only springs; the front
+# Physics: no axle suspension - tyres are the only springs; the front
 # axle is bolted to the front frame (its mass is part of the frame); the rear axle oscillates
 # on a trunnion (free roll); the cab sits on four rubber mounts; the seat has a vertical
 # suspension and fore-aft/lateral compliance. Front and rear frames are one body: articulation

@@ -1,6 +1,6 @@
 # The seed dissertation's 6-DOF vertical/pitch LHD model (seed Eq. 3.9-3.11), built from its
 # energy functions on the general assembly - not from its printed matrices, which are wrong
-# (DESIGN.md section 3.2). DOFs: body z and pitch, seat z, front wheels z, rear wheels z, cab z.
+# (docs/seed-6dof.md). DOFs: body z and pitch, seat z, front wheels z, rear wheels z, cab z.
 #
 # Geometry: vehicle frame x forward, z up, origin on the ground under the front axle; the rear
 # axle is at x = -3.68 m (R1700G wheelbase, reference/r1700g.csv). Pitch is ry (ISO 8855, nose

@@ -1,10 +1,10 @@
 # A 23 t articulated wheel loader (front-end loader, FEL), Caterpillar 966-class: 3-D small-motion
-# model on the same assembly as the LHD files, 17 independent DOF. Issue 6.
+# model on the same assembly as the LHD files, 17 independent DOF.
 #
 # Why this file exists: the seed's Appendix B applies its 6-DOF method to an FEL and prints a
 # characteristic polynomial (seed Eq. B.4) whose roots in lambda = omega^2 are -114.8, -80.7,
 # 20.9, 54.4, 106.0 and 167.7 s^-2: two negative roots, i.e. an unstable "machine", from the same
-# sign and K2-K4 / K3-K5 errors as the LHD matrices (DESIGN.md 3.2). Here the machine is built
+# sign and K2-K4 / K3-K5 errors as the LHD matrices (docs/seed-6dof.md). Here the machine is built
 # from its physics instead, and `lhdopt modes` gives 17 positive frequencies.
 #
 # Public specifications used (23 t class, 4 m^3 bucket, 26.5R25 tyres): operating mass 23000 kg,
@@ -14,7 +14,7 @@
 # current specalog before using the model for more than a demonstration of the assembly.
 # Everything else is an engineering estimate with its basis.
 #
-# Topology, as on an LHD (DESIGN.md 3.3): no axle suspension, front axle bolted to the front frame,
+# Topology, as on an LHD (docs/architecture.md): no axle suspension, front axle bolted to the front frame,
 # oscillating rear axle (trunnion free in roll), articulation hitch free in yaw and held by the
 # steering cylinders, cab on four rubber mounts, suspension seat in x, y, z. Unlike the LHD the cab
 # sits high and on the centreline, so the machine is left/right symmetric.
@@ -82,7 +82,7 @@ connections:
     a: front_axle
     b: road
     point: {value: [0, 1.115, 0], source: "tread 2.23 m (public class value)"}
-    kz: {value: 1.0e6, source: "assumed 26.5R25 L3 loader tyre at loader inflation, 1.0 MN/m (lower end of the 1-2.5 MN/m of large OTR tyres, DESIGN.md 3.2)"}
+    kz: {value: 1.0e6, source: "assumed 26.5R25 L3 loader tyre at loader inflation, 1.0 MN/m (lower end of the 1-2.5 MN/m of large OTR tyres)"}
     cz: {value: 7600, source: "5 % of critical on the empty corner mass 23000/4 = 5750 kg: 0.05 x 2 sqrt(kz m) (large OTR tyres 5-10 %)"}
     # rolling tyre: carcass springs in series with slip dampers C/v, C = coefficient x static load
     rolling:

@@ -163,4 +163,47 @@ expect_input_error "$WORK/not.csv" "not.csv: error: sample rate 100 Hz is below 
 gen 500 0.5 "t,ax,ay,az" > "$B/short.csv"
 expect_input_error "$B/short.csv" "short.csv: error: log too short: 250 samples"
 
+
+# ---- damaged and unusual files -------------------------------------------------------------
+# a NUL byte: an error naming line and column (it once dropped or merged rows, exit 0)
+{ printf 't,ax,ay,az\n'; gen 500 2 "t,ax,ay,az" | sed -n '2,500p'; printf '0.998,0.1,0.1\0009.81\n'
+  gen 500 4 "t,ax,ay,az" | sed -n '502,2000p'; } > "$B/nul.csv"
+expect_input_error "$B/nul.csv" "nul.csv:501:14: error: NUL byte"
+# a line of NULs (a logger's padding after a crash) was dropped silently
+{ gen 500 2 "t,ax,ay,az" | sed -n '1,300p'; printf '\0\0\0\0\n'; gen 500 2 "t,ax,ay,az" | sed -n '301,$p'; } \
+  > "$B/nul_line.csv"
+expect_input_error "$B/nul_line.csv" "nul_line.csv:301:1: error: NUL byte"
+# /dev/zero fails at once instead of looping forever
+if [ -r /dev/zero ]; then
+  expect_input_error /dev/zero "/dev/zero:1:1: error: NUL byte" --rate 500
+  expect_status 1 -- timeout 10 "$LHDOPT" wbv /dev/zero
+fi
+printf 'ax,ay,az\n' > "$B/header_rate.csv"
+expect_input_error "$B/header_rate.csv" "header_rate.csv:2:1: error: no data rows" --rate 500
+# CRLF line ends, no final newline, 70-digit numbers: the same answer as the good log
+gen 500 60 "t,ax,ay,az" | sed 's/$/\r/' > "$WORK/crlf.csv"
+expect_status 0 -- "$LHDOPT" wbv "$WORK/crlf.csv" --format json --hours 8
+expect_near "a8 crlf" "$(jnum a8 4 "$WORK/out")" "$(jnum a8 4 "$J")" 1e-12
+head -c -1 "$WORK/good.csv" > "$WORK/nofinal.csv"
+expect_status 0 -- "$LHDOPT" wbv "$WORK/nofinal.csv" --format json --hours 8
+expect_grep "$WORK/out" '"samples": 30000'
+zeros=$(printf '%060d' 0)
+awk -F, -v z="$zeros" 'NR == 1 { print; next } { OFS = ","; $4 = $4 z; if ($2 !~ /e/) $2 = $2 z; print }' \
+  "$WORK/good.csv" > "$WORK/long_digits.csv"
+expect_status 0 -- "$LHDOPT" wbv "$WORK/long_digits.csv" --format json --hours 8
+expect_near "a8 long digits" "$(jnum a8 4 "$WORK/out")" "$(jnum a8 4 "$J")" 1e-12
+
+
+# ---- progress ----------------------------------------------------------------------------
+# stderr not a terminal: plain lines at most every LHDOPT_PROGRESS_INTERVAL s (default 10, so a
+# short run logs nothing); 0 prints one per block of 4096 samples
+expect_status 0 -- "$LHDOPT" wbv "$WORK/good.csv"
+if [ -s "$WORK/err" ]; then echo "FAIL: a short run printed progress"; FAILS=$((FAILS + 1)); else
+  PASSES=$((PASSES + 1)); fi
+LHDOPT_PROGRESS_INTERVAL=0 expect_status 0 -- "$LHDOPT" wbv "$WORK/good.csv"
+expect_grep "$WORK/err" "lhdopt: wbv: $WORK/good.csv: 4096 samples read (8 s of signal), "
+expect_grep "$WORK/err" "lhdopt: wbv: $WORK/good.csv: 30000 samples read (60 s of signal), "
+if [ "$(grep -c 'samples read' "$WORK/err")" = 8 ] && ! grep -q $'\r' "$WORK/err"; then
+  PASSES=$((PASSES + 1)); else echo "FAIL: want 8 plain progress lines"; head -3 "$WORK/err"; FAILS=$((FAILS + 1)); fi
+
 finish
