@@ -17,6 +17,7 @@ void lhd_ensemble_result_free(lhd_ensemble_result *result) {
   if (!result) return;
   free(result->outputs);
   free(result->status);
+  free(result->method_used);
   free(result->aw_m_s2);
   free(result->av_m_s2);
   free(result->output_rms);
@@ -39,10 +40,12 @@ int lhd_ensemble_evaluate(const lhd_vehicle *vehicle, const lhd_ensemble *ensemb
   size_t *n_outs = calloc(nl, sizeof *n_outs);
   r.n_scenarios = ns;
   r.status = malloc(ns * sizeof *r.status);
+  r.method_used = malloc(ns * sizeof *r.method_used);
   r.aw_m_s2 = calloc(ns, sizeof *r.aw_m_s2);
   r.av_m_s2 = calloc(ns, sizeof *r.av_m_s2);
   int status = LHD_ENOMEM;
-  if (!models || !model_status || !outs || !n_outs || !r.status || !r.aw_m_s2 || !r.av_m_s2)
+  if (!models || !model_status || !outs || !n_outs || !r.status || !r.method_used || !r.aw_m_s2 ||
+      !r.av_m_s2)
     goto done;
   /* one model per load case that is used */
   for (size_t l = 0; l < nl; l++) {
@@ -69,6 +72,7 @@ int lhd_ensemble_evaluate(const lhd_vehicle *vehicle, const lhd_ensemble *ensemb
   for (size_t s = 0; s < ns; s++) {
     const lhd_scenario *sc = &ensemble->scenarios[s];
     size_t l = sc->load_case;
+    r.method_used[s] = (int)method;
     if (model_status[l]) {
       r.status[s] = model_status[l];
       continue;
@@ -77,6 +81,7 @@ int lhd_ensemble_evaluate(const lhd_vehicle *vehicle, const lhd_ensemble *ensemb
                              .force_scale = sc->force_scale};
     lhd_response_result res = {.output_rms = r.output_rms + s * no};
     r.status[s] = lhd_response_evaluate(vehicle, &models[l], outs[l], n_outs[l], &in, method, &res);
+    if (res.grid_points > 0) r.method_used[s] = LHD_RESPONSE_FREQUENCY;
     for (size_t o = 0; o < no; o++) r.output_static[s * no + o] = outs[l][o].static_value;
     if (!r.status[s]) {
       memcpy(r.aw_m_s2[s], res.aw_m_s2, sizeof res.aw_m_s2);

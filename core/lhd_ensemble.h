@@ -36,6 +36,9 @@ typedef struct {
   size_t n_outputs;
   lhd_output *outputs;      /* [n_outputs] constraint outputs (static values of load case 0) */
   int *status;              /* [n_scenarios] LHD_OK or the scenario's error */
+  int *method_used;         /* [n_scenarios] enum lhd_response_method that gave the result: the
+                               frequency path when the covariance path handed an
+                               ill-conditioned scenario over to it */
   double (*aw_m_s2)[3];     /* [n_scenarios] weighted r.m.s. x, y, z (Wd, Wd, Wk) */
   double *av_m_s2;          /* [n_scenarios] vector sum with seated-health k (1.4, 1.4, 1) */
   double *output_rms;       /* [n_scenarios x n_outputs] row-major r.m.s. of each output */

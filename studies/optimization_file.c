@@ -8,12 +8,30 @@
 #include "lhd_sampling.h"
 #include "yaml_reader_impl.h"
 
+/* Largest seed a file may give: every integer up to 2^53 is exact in a double. */
+#define LHD_SEED_MAX 9007199254740992.0
+
 /* An optional positive number: left unchanged when absent. */
 static int opt_positive(yaml_reader *r, const yaml_cursor *c, const char *key, double *out) {
   yaml_cursor v;
   int status = yaml_child(r, c, key, false, &v);
   if (status || !v.node) return status;
   return yaml_positive(r, &v, out);
+}
+
+/* An optional whole number in [min, max] (range written out in `range`), left unchanged when
+ * absent; checked as a double so that the caller's cast to an integer type is defined. */
+static int opt_integer(yaml_reader *r, const yaml_cursor *c, const char *key, double min,
+                       double max, const char *range, double *out) {
+  yaml_cursor v;
+  double x;
+  int status = yaml_child(r, c, key, false, &v);
+  if (status || !v.node) return status;
+  status = yaml_number(r, &v, &x);
+  if (!status && !(x >= min && x <= max && x == floor(x)))
+    status = yaml_error(r, &v, "%s must be an integer from %s", key, range);
+  if (!status) *out = x;
+  return status;
 }
 
 static int parse_axis(yaml_reader *r, const yaml_cursor *c, const char *key, int *dir) {
@@ -59,7 +77,7 @@ static int parse_variable(yaml_reader *r, const yaml_cursor *c, const lhd_vehicl
   if (!status) status = road ? yaml_number(r, &v, &var->upper) : yaml_positive(r, &v, &var->upper);
   if (!status && !(var->lower < var->upper))
     status = yaml_error(r, &v, "upper bound %g is not above the lower bound %g", var->upper, var->lower);
-  /* stiffness and damping default to log scaling (DESIGN.md section 5); the road offset is
+  /* stiffness and damping default to log scaling (they span decades); the road offset is
      already logarithmic in Gd(n0) */
   var->scale = road ? LHD_SCALE_LINEAR : LHD_SCALE_LOG;
   if (!status) status = yaml_child(r, c, "scale", false, &scale);
@@ -78,10 +96,23 @@ static int parse_variable(yaml_reader *r, const yaml_cursor *c, const lhd_vehicl
   return status;
 }
 
+/* "a8, a8_vector, ..." - the names of the metrics table (only the ensemble-wide ones, those
+ * with a fixed column, when ensemble_only), for messages. */
+static const char *metric_names(int ensemble_only, char *buf, size_t size) {
+  size_t len = 0;
+  buf[0] = '\0';
+  for (size_t k = 0; k < LHD_METRIC_COUNT; k++) {
+    const lhd_metric_info *m = lhd_metric_info_of((enum lhd_metric_kind)k);
+    if (ensemble_only && !m->column) continue;
+    int w = snprintf(buf + len, size - len, "%s%s", len ? ", " : "", m->name);
+    if (w < 0 || (size_t)w >= size - len) break;
+    len += (size_t)w;
+  }
+  return buf;
+}
+
 static int parse_metric(yaml_reader *r, const yaml_cursor *c, const lhd_vehicle *veh,
                         lhd_metric *m) {
-  static const char *const names[] = {"a8", "a8_vector", "a8_x", "a8_y", "a8_z", "vdv8",
-                                      "worst_av", "travel", "tyre_load_ratio"};
   static const char *const keys[] = {"metric", "connection", "direction", "sigma", NULL};
   char name[32];
   yaml_cursor v = *c;
@@ -94,12 +125,11 @@ static int parse_metric(yaml_reader *r, const yaml_cursor *c, const lhd_vehicle 
   }
   if (!status) status = yaml_string(r, &v, name, sizeof name);
   if (status) return status;
-  size_t k = 0;
-  while (k < sizeof names / sizeof names[0] && strcmp(names[k], name)) k++;
-  if (k == sizeof names / sizeof names[0])
-    return yaml_error(r, &v, "unknown objective '%s' (a8, a8_vector, a8_x, a8_y, a8_z, vdv8, "
-                             "worst_av, travel, tyre_load_ratio)", name);
-  m->kind = (enum lhd_metric_kind)k;
+  const lhd_metric_info *info = lhd_metric_lookup(name);
+  char list[256];
+  if (!info) return yaml_error(r, &v, "unknown objective '%s' (%s)", name,
+                               metric_names(0, list, sizeof list));
+  m->kind = info->kind;
   if (m->kind == LHD_METRIC_TRAVEL) {
     if (!yaml_is_mapping(c)) return yaml_error(r, c, "objective travel needs a connection");
     status = parse_group(r, c, veh, m->connection);
@@ -198,6 +228,13 @@ static int parse_variables(yaml_reader *r, const yaml_cursor *list, const lhd_ve
     yaml_cursor item;
     status = yaml_item(r, list, i, &item);
     if (!status) status = parse_variable(r, &item, veh, &p->vars[i]);
+    for (size_t j = 0; j < i && !status; j++)
+      if (!strcmp(p->vars[i].param, p->vars[j].param)) {
+        yaml_cursor param;
+        yaml_child(r, &item, "param", true, &param);
+        status = yaml_error(r, &param, "design variable '%s' given twice (also item %zu)",
+                            p->vars[i].param, j);
+      }
   }
   p->n_vars = n;
   return status;
@@ -246,10 +283,12 @@ static int parse_optimizer(yaml_reader *r, const yaml_cursor *c, lhd_optimizatio
         status = yaml_error(r, &v, "%s must be an integer >= %g", ints[i], mins[i]);
     }
   }
-  o->settings.starts = (size_t)starts;
-  o->settings.seed = (unsigned long)seed;
-  o->settings.max_evaluations = (size_t)maxeval;
-  o->pareto_points = (size_t)points;
+  if (!status) { /* each checked to be a whole number in [min, 1e9] before the cast */
+    o->settings.starts = (size_t)starts;
+    o->settings.seed = (unsigned long)seed;
+    o->settings.max_evaluations = (size_t)maxeval;
+    o->pareto_points = (size_t)points;
+  }
   if (!status) status = yaml_child(r, c, "method", false, &v);
   if (!status && v.node) {
     char name[16];
@@ -333,20 +372,16 @@ int lhd_doe_file_load(const char *path, const lhd_study *st, lhd_doe *out, char 
     }
   }
   double points = (double)d.points, seed = (double)d.seed, levels = 3;
-  if (!status) status = yaml_opt_number(&r, &doe, "points", &points);
-  if (!status && (points < 1 || points > 1e7 || points != floor(points)))
-    status = yaml_error(&r, &doe, "points must be an integer from 1 to 1e7");
-  if (!status) status = yaml_opt_number(&r, &doe, "seed", &seed);
-  if (!status && (seed < 0 || seed != floor(seed)))
-    status = yaml_error(&r, &doe, "seed must be a non-negative integer");
-  if (!status) status = yaml_opt_number(&r, &doe, "levels", &levels);
-  if (!status && (levels < 1 || levels > 1000 || levels != floor(levels)))
-    status = yaml_error(&r, &doe, "levels must be an integer from 1 to 1000");
+  if (!status) status = opt_integer(&r, &doe, "points", 1, 1e7, "1 to 1e7", &points);
+  if (!status) status = opt_integer(&r, &doe, "seed", 0, LHD_SEED_MAX, "0 to 2^53", &seed);
+  if (!status) status = opt_integer(&r, &doe, "levels", 1, 1000, "1 to 1000", &levels);
   if (!status && d.method == LHD_DOE_SOBOL && d.problem.n_vars > LHD_SOBOL_MAX_DIM)
     status = yaml_error(&r, &doe, "a Sobol design takes at most %d variables", LHD_SOBOL_MAX_DIM);
-  d.points = (size_t)points;
-  d.seed = (unsigned long)seed;
-  for (size_t i = 0; i < d.problem.n_vars; i++) d.levels[i] = (size_t)levels;
+  if (!status) { /* each range-checked above before the cast */
+    d.points = (size_t)points;
+    d.seed = (unsigned long)seed;
+    for (size_t i = 0; i < d.problem.n_vars; i++) d.levels[i] = (size_t)levels;
+  }
   yaml_reader_close(&r);
   if (status) return status;
   lhd_design_problem_name_columns(&d.problem);
@@ -403,16 +438,15 @@ int lhd_sensitivity_file_load(const char *path, const lhd_study *st, lhd_sensiti
   if (!status) status = parse_constraints(&r, &root, st, &d.problem);
   if (!status) status = yaml_opt_string(&r, &sec, "output", d.output, sizeof d.output);
   if (!status) {
-    static const char *const metrics[] = {"a8", "a8_vector", "a8_x", "a8_y", "a8_z", "vdv8",
-                                          "worst_av"};
-    int known = 0;
-    for (size_t k = 0; k < 7; k++) known |= !strcmp(metrics[k], d.output);
+    const lhd_metric_info *info = lhd_metric_lookup(d.output);
+    int known = info && info->column;
     for (size_t j = 0; j < d.problem.n_constraints; j++)
       known |= !strcmp(d.problem.constraints[j].name, d.output);
     if (!known) {
+      char list[256];
       yaml_child(&r, &sec, "output", true, &v);
-      status = yaml_error(&r, &v, "output '%s' is neither a metric (a8, a8_vector, a8_x, a8_y, "
-                                  "a8_z, vdv8, worst_av) nor a constraint name", d.output);
+      status = yaml_error(&r, &v, "output '%s' is neither a metric (%s) nor a constraint name",
+                          d.output, metric_names(1, list, sizeof list));
     }
   }
   if (!status) status = yaml_child(&r, &sec, "methods", false, &v);

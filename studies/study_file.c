@@ -1,13 +1,20 @@
 #define _POSIX_C_SOURCE 200809L
 #include "lhd_study_file.h"
 
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "lhd_error.h"
 #include "lhd_vehicle_file.h"
 #include "yaml_reader_impl.h"
+
+/* Scenario speeds are refused above this (km/h). */
+#define LHD_STUDY_SPEED_MAX_KMH 200.0
+/* The study name is an output folder (out/NAME): at most this many characters. */
+#define LHD_STUDY_NAME_MAX 63
 
 void lhd_study_free(lhd_study *study) {
   if (!study) return;
@@ -21,8 +28,17 @@ void lhd_study_free(lhd_study *study) {
 /* The road-model keys shared by a road and the ensemble's road_model: n_min, coherence,
  * coherence_cutoff (each optional, leaving *road's value when absent). */
 static int parse_road_model(yaml_reader *r, const yaml_cursor *c, lhd_road *road) {
-  yaml_cursor coh, cut;
-  int status = yaml_opt_nonnegative(r, c, "n_min", &road->n_min_cycles_per_m);
+  yaml_cursor coh, cut, nmin;
+  int status = yaml_child(r, c, "n_min", false, &nmin);
+  if (!status && nmin.node) {
+    double n_min;
+    status = yaml_number(r, &nmin, &n_min);
+    /* the covariance path integrates the road spectrum from n_min: 0 has no finite variance */
+    if (!status && !(n_min > 0.0))
+      status = yaml_error(r, &nmin, "n_min (the lowest road wavenumber, cycles/m) must be "
+                                    "positive, found %g", n_min);
+    if (!status) road->n_min_cycles_per_m = n_min;
+  }
   if (!status) status = yaml_child(r, c, "coherence", false, &coh);
   if (!status && coh.node) {
     char name[16];
@@ -129,12 +145,40 @@ static int parse_scenario(yaml_reader *r, const yaml_cursor *c, const lhd_vehicl
   double kmh = 0.0;
   if (!status) status = yaml_child(r, c, "speed_kmh", true, &v);
   if (!status) status = yaml_positive(r, &v, &kmh);
+  if (!status && kmh > LHD_STUDY_SPEED_MAX_KMH)
+    status = yaml_error(r, &v, "speed_kmh %g is above %g km/h: no loader or truck on a rough "
+                               "road goes that fast (is it in m/s, or mistyped?)",
+                        kmh, LHD_STUDY_SPEED_MAX_KMH);
   sc->speed_m_s = kmh / 3.6;
   if (!status) status = yaml_child(r, c, "hours", true, &v);
   if (!status) status = yaml_positive(r, &v, &sc->hours);
   if (!status && sc->hours > 24.0) status = yaml_error(r, &v, "more than 24 hours a day");
   if (!status) status = parse_force_scales(r, c, veh, sc->force_scale);
   return status;
+}
+
+/* The study name becomes a directory name: letters, digits, '.', '_' and '-', not starting
+ * with '.' (no "..", no hidden folder, no path separator). */
+static int parse_study_name(yaml_reader *r, const yaml_cursor *c, char *name, size_t size) {
+  char text[256];
+  int status = yaml_string(r, c, text, sizeof text);
+  if (status) return status;
+  size_t len = strlen(text);
+  if (len > LHD_STUDY_NAME_MAX || len >= size)
+    return yaml_error(r, c, "study name '%s' is longer than %d characters (it names the output "
+                            "folder)", text, LHD_STUDY_NAME_MAX);
+  if (text[0] == '.')
+    return yaml_error(r, c, "study name '%s' starts with '.' (it names the output folder)", text);
+  for (size_t i = 0; i < len; i++) {
+    char ch = text[i];
+    bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
+              ch == '.' || ch == '_' || ch == '-';
+    if (!ok)
+      return yaml_error(r, c, "study name '%s' may hold only letters, digits, '.', '_' and '-' "
+                              "(it names the output folder)", text);
+  }
+  memcpy(name, text, len + 1);
+  return LHD_OK;
 }
 
 /* The directory part of path ("." when none), newly allocated. */
@@ -165,10 +209,12 @@ int lhd_study_file_load(const char *path, lhd_study *out, char *message, size_t 
   int status = yaml_reader_open(&r, path, message, message_size, &root);
   if (!status) status = yaml_expect_mapping(&r, &root, keys);
   if (!status) status = yaml_child(&r, &root, "name", true, &v);
-  if (!status) status = yaml_string(&r, &v, st.name, sizeof st.name);
+  if (!status) status = parse_study_name(&r, &v, st.name, sizeof st.name);
   if (!status) status = yaml_child(&r, &root, "vehicle", true, &v);
   char *rel = NULL;
   if (!status) status = yaml_string_dup(&r, &v, &rel);
+  if (!status && !rel[0])
+    status = yaml_error(&r, &v, "vehicle: empty path (name the vehicle file)");
   if (!status) {
     char *dir = directory_of(path);
     size_t len = (dir ? strlen(dir) : 0) + strlen(rel) + 2;
@@ -178,6 +224,9 @@ int lhd_study_file_load(const char *path, lhd_study *out, char *message, size_t 
     else snprintf(st.vehicle_path, len, "%s/%s", dir, rel);
     free(dir);
   }
+  struct stat sb;
+  if (!status && !stat(st.vehicle_path, &sb) && S_ISDIR(sb.st_mode))
+    status = yaml_error(&r, &v, "vehicle file '%s' is a directory", st.vehicle_path);
   if (!status) {
     char vmsg[1024];
     int vs = lhd_vehicle_file_load(st.vehicle_path, &st.vehicle, vmsg, sizeof vmsg);

@@ -259,12 +259,18 @@ static int parse_connection(yaml_reader *r, const yaml_cursor *c, const lhd_vehi
     return yaml_error(r, c, "missing key 'point' (or both 'point_a' and 'point_b')");
   }
 
+  bool given[LHD_DOF_COUNT] = {false}; /* k<dof> or c<dof> written, even as 0 */
   for (int d = 0; d < LHD_DOF_COUNT && !status; d++) {
     char key[8];
-    snprintf(key, sizeof key, "k%s", lhd_dof_name(d));
-    status = yaml_opt_nonnegative(r, c, key, &conn->k[d]);
-    snprintf(key, sizeof key, "c%s", lhd_dof_name(d));
-    if (!status) status = yaml_opt_nonnegative(r, c, key, &conn->c[d]);
+    yaml_cursor kc;
+    for (int kind = 0; kind < 2 && !status; kind++) {
+      snprintf(key, sizeof key, "%c%s", kind ? 'c' : 'k', lhd_dof_name(d));
+      status = yaml_child(r, c, key, false, &kc);
+      if (!status && kc.node) {
+        given[d] = true;
+        status = yaml_nonnegative(r, &kc, kind ? &conn->c[d] : &conn->k[d]);
+      }
+    }
   }
   /* Scalar form: axis + k + c along one translational axis. */
   yaml_cursor axis;
@@ -281,7 +287,7 @@ static int parse_connection(yaml_reader *r, const yaml_cursor *c, const lhd_vehi
     int d = status ? -1 : parse_dof_name(name);
     if (!status && (d < 0 || d > LHD_DOF_Z))
       status = yaml_error(r, &axis, "axis must be x, y or z, found '%s'", name);
-    if (!status && (conn->k[d] != 0.0 || conn->c[d] != 0.0))
+    if (!status && given[d])
       status = yaml_error(r, &axis, "axis %s: stiffness or damping given twice", name);
     if (!status && ks.node) status = yaml_nonnegative(r, &ks, &conn->k[d]);
     if (!status && cs.node) status = yaml_nonnegative(r, &cs, &conn->c[d]);

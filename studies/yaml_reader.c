@@ -9,27 +9,43 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
 #include "lhd_error.h"
 
+/* The start mark of the first token of a node (its first key or item for a collection). */
+static const struct fy_mark *node_mark(struct fy_node *node) {
+  for (int depth = 0; node && depth < 256; depth++) {
+    if (fy_node_is_scalar(node)) {
+      struct fy_token *tok = fy_node_get_scalar_token(node);
+      return tok ? fy_token_start_mark(tok) : NULL;
+    }
+    void *iter = NULL;
+    if (fy_node_is_mapping(node)) {
+      struct fy_node_pair *pair = fy_node_mapping_iterate(node, &iter);
+      node = pair ? fy_node_pair_key(pair) : NULL;
+    } else {
+      node = fy_node_sequence_iterate(node, &iter);
+    }
+  }
+  return NULL;
+}
+
 /* 1-based location of the first token of a node. */
 static bool node_location(struct fy_node *node, int *line, int *col) {
-  if (!node) return false;
-  if (fy_node_is_scalar(node)) {
-    struct fy_token *tok = fy_node_get_scalar_token(node);
-    const struct fy_mark *mark = tok ? fy_token_start_mark(tok) : NULL;
-    if (!mark) return false;
-    *line = mark->line + 1;
-    *col = mark->column + 1;
-    return true;
-  }
-  void *iter = NULL;
-  if (fy_node_is_mapping(node)) {
-    struct fy_node_pair *pair = fy_node_mapping_iterate(node, &iter);
-    return pair && node_location(fy_node_pair_key(pair), line, col);
-  }
-  struct fy_node *item = fy_node_sequence_iterate(node, &iter);
-  return item && node_location(item, line, col);
+  const struct fy_mark *mark = node_mark(node);
+  if (!mark) return false;
+  *line = mark->line + 1;
+  *col = mark->column + 1;
+  return true;
+}
+
+static void append_path(char *dst, const char *base, const char *fmt, const char *key, size_t i) {
+  char part[128];
+  if (key) snprintf(part, sizeof part, fmt, key);
+  else snprintf(part, sizeof part, fmt, i);
+  if (snprintf(dst, YAML_PATH_MAX, "%s%s", base, part) >= YAML_PATH_MAX)
+    dst[YAML_PATH_MAX - 1] = '\0'; /* a truncated path still locates the key */
 }
 
 int yaml_error(yaml_reader *r, const yaml_cursor *c, const char *fmt, ...) {
@@ -51,20 +67,364 @@ int yaml_error(yaml_reader *r, const yaml_cursor *c, const char *fmt, ...) {
   return LHD_EPARSE;
 }
 
+/* Read the whole file into a new NUL-terminated buffer. Errors: LHD_EIO (message set),
+ * LHD_ENOMEM. */
+static int read_file(yaml_reader *r, const char *path) {
+  struct stat sb;
+  int failed = stat(path, &sb);
+  if (failed || S_ISDIR(sb.st_mode)) {
+    int err = failed ? errno : EISDIR;
+    if (r->message && r->message_size)
+      snprintf(r->message, r->message_size, "%s: error: cannot read: %s", path, strerror(err));
+    return LHD_EIO;
+  }
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    if (r->message && r->message_size)
+      snprintf(r->message, r->message_size, "%s: error: cannot read: %s", path, strerror(errno));
+    return LHD_EIO;
+  }
+  size_t cap = 4096, n = 0;
+  char *buf = malloc(cap);
+  int status = buf ? LHD_OK : LHD_ENOMEM;
+  while (!status) {
+    if (n + 1 >= cap) {
+      if (cap > YAML_FILE_MAX_BYTES) break;
+      char *grown = realloc(buf, 2 * cap);
+      if (!grown) {
+        status = LHD_ENOMEM;
+        break;
+      }
+      buf = grown;
+      cap *= 2;
+    }
+    size_t got = fread(buf + n, 1, cap - 1 - n, f);
+    n += got;
+    if (!got) break;
+  }
+  if (!status && ferror(f)) {
+    if (r->message && r->message_size)
+      snprintf(r->message, r->message_size, "%s: error: cannot read: %s", path, strerror(errno));
+    status = LHD_EIO;
+  } else if (!status && n > YAML_FILE_MAX_BYTES) {
+    if (r->message && r->message_size)
+      snprintf(r->message, r->message_size, "%s: error: cannot read: larger than %u MiB", path,
+               YAML_FILE_MAX_BYTES >> 20);
+    status = LHD_EIO;
+  }
+  fclose(f);
+  if (status) {
+    free(buf);
+    return status;
+  }
+  buf[n] = '\0';
+  r->text = buf;
+  r->text_size = n;
+  return LHD_OK;
+}
+
+/* Check that text[0..n) is UTF-8 without overlong forms, surrogates or code points above
+ * U+10FFFF, and holds no NUL or control character but tab, LF and CR (libfyaml loops forever on
+ * some invalid UTF-8 and stops silently at a NUL). On the first bad byte: report it at its
+ * 1-based line and column (columns count characters, as libfyaml's do) and return LHD_EPARSE. */
+static int check_encoding(yaml_reader *r, const unsigned char *s, size_t n) {
+  yaml_cursor at = {.node = NULL, .line = 1, .col = 1, .path = ""};
+  size_t i = 0;
+  if (n >= 3 && s[0] == 0xEF && s[1] == 0xBB && s[2] == 0xBF) i = 3; /* byte order mark */
+  while (i < n) {
+    unsigned b = s[i];
+    size_t len = 1;
+    unsigned long cp = b;
+    if (b >= 0x80) {
+      if (b < 0xC0) return yaml_error(r, &at, "invalid UTF-8: stray continuation byte 0x%02X", b);
+      if (b < 0xC2) return yaml_error(r, &at, "invalid UTF-8: overlong encoding (byte 0x%02X)", b);
+      if (b > 0xF4) return yaml_error(r, &at, "invalid UTF-8: byte 0x%02X", b);
+      len = b < 0xE0 ? 2 : b < 0xF0 ? 3 : 4;
+      cp = b & (0x7Fu >> len);
+      for (size_t k = 1; k < len; k++) {
+        if (i + k >= n || (s[i + k] & 0xC0) != 0x80)
+          return yaml_error(r, &at, "invalid UTF-8: incomplete sequence (byte 0x%02X)", b);
+        cp = cp << 6 | (s[i + k] & 0x3Fu);
+      }
+      if ((len == 3 && cp < 0x800) || (len == 4 && cp < 0x10000))
+        return yaml_error(r, &at, "invalid UTF-8: overlong encoding (byte 0x%02X)", b);
+      if (cp >= 0xD800 && cp <= 0xDFFF)
+        return yaml_error(r, &at, "invalid UTF-8: surrogate U+%04lX", cp);
+      if (cp > 0x10FFFF) return yaml_error(r, &at, "invalid UTF-8: code point above U+10FFFF");
+    } else if (b == 0) {
+      return yaml_error(r, &at, "NUL byte (not a text file?)");
+    } else if (b < 0x20 && b != '\t' && b != '\n' && b != '\r') {
+      return yaml_error(r, &at, "control character U+%04X", b);
+    }
+    /* LF, CR LF and a lone CR end a line */
+    if (b == '\n' || (b == '\r' && !(i + 1 < n && s[i + 1] == '\n'))) {
+      at.line++;
+      at.col = 1;
+    } else if (b != '\r') {
+      at.col++;
+    }
+    i += len;
+  }
+  return LHD_OK;
+}
+
+/* Report the first error libfyaml collected (its locations are already 1-based). */
+static int syntax_error(yaml_reader *r, struct fy_diag *diag, const char *fallback) {
+  void *iter = NULL;
+  struct fy_diag_error *err = fy_diag_errors_iterate(diag, &iter);
+  yaml_cursor where = {.node = NULL, .line = err && err->line > 0 ? err->line : 1,
+                       .col = err && err->column > 0 ? err->column : 1, .path = ""};
+  return yaml_error(r, &where, "YAML syntax: %s", err && err->msg ? err->msg : fallback);
+}
+
+/* A scalar key of a mapping, for sorting: its text, then its rank (0 for the mapping's own
+ * keys, 1 + i for those of the i-th merged mapping), then its place in the file. */
+typedef struct {
+  const char *text;
+  size_t len;
+  size_t rank, pos;
+  struct fy_node_pair *pair;
+} key_ref;
+
+static int compare_key_refs(const void *pa, const void *pb) {
+  const key_ref *a = pa, *b = pb;
+  size_t n = a->len < b->len ? a->len : b->len;
+  int c = memcmp(a->text, b->text, n);
+  if (c) return c;
+  if (a->len != b->len) return a->len < b->len ? -1 : 1;
+  if (a->rank != b->rank) return a->rank < b->rank ? -1 : 1;
+  return a->pos < b->pos ? -1 : a->pos > b->pos;
+}
+
+/* Append the plain-string keys of mapping m to refs[*n] with rank `rank`. */
+static void collect_keys(struct fy_node *m, size_t rank, key_ref *refs, size_t *n) {
+  void *iter = NULL;
+  struct fy_node_pair *pair;
+  for (size_t i = 0; (pair = fy_node_mapping_iterate(m, &iter)); i++) {
+    struct fy_node *key = fy_node_pair_key(pair);
+    if (!key || !fy_node_is_scalar(key) || fy_node_is_alias(key)) continue;
+    key_ref *k = &refs[(*n)++];
+    k->text = fy_node_get_scalar(key, &k->len);
+    if (!k->text) k->text = "", k->len = 0;
+    const struct fy_mark *mark = node_mark(key);
+    k->rank = rank;
+    k->pos = mark ? mark->input_pos : i;
+    k->pair = pair;
+  }
+}
+
+/* A repeated key of mapping m (libfyaml's own check is quadratic in the mapping's size, so it
+ * is off): reported at the first repetition in the file, with its path. */
+static int check_duplicates(yaml_reader *r, struct fy_node *m, const char *path) {
+  size_t count = (size_t)fy_node_mapping_item_count(m), n = 0;
+  if (count < 2) return LHD_OK;
+  key_ref *refs = malloc(count * sizeof *refs);
+  if (!refs) return LHD_ENOMEM;
+  collect_keys(m, 0, refs, &n);
+  qsort(refs, n, sizeof *refs, compare_key_refs);
+  const key_ref *dup = NULL;
+  for (size_t i = 1; i < n; i++)
+    if (refs[i].len == refs[i - 1].len && !memcmp(refs[i].text, refs[i - 1].text, refs[i].len) &&
+        (!dup || refs[i].pos < dup->pos))
+      dup = &refs[i];
+  int status = LHD_OK;
+  if (dup) {
+    char text[128];
+    snprintf(text, sizeof text, "%.*s", (int)(dup->len < 100 ? dup->len : 100), dup->text);
+    yaml_cursor at = {.node = NULL, .line = 1, .col = 1, .path = ""};
+    node_location(fy_node_pair_key(dup->pair), &at.line, &at.col);
+    append_path(at.path, path, path[0] ? ".%s" : "%s", text, 0);
+    status = yaml_error(r, &at, "duplicate key '%s'", text);
+  }
+  free(refs);
+  return status;
+}
+
+/* Merge keys (<<) are renamed MERGE_KEY before libfyaml resolves the aliases (libfyaml 0.7
+ * merges only `<<: *alias`, not a mapping written in place, and its merge is quadratic) and
+ * merged by merge_keys after. The text cannot occur in a file: control characters are refused. */
+#define MERGE_KEY "\001merge"
+
+/* Merge the mapping, or the sequence of mappings, of pair `merge` into mapping m: keys of m
+ * itself win, then those of earlier mappings in the sequence (YAML merge key semantics). */
+static int merge_pair(yaml_reader *r, struct fy_node *m, struct fy_node_pair *merge) {
+  struct fy_node *value = fy_node_pair_value(merge);
+  bool single = value && fy_node_is_mapping(value);
+  size_t n_sources = single ? 1 : value && fy_node_is_sequence(value)
+                                      ? (size_t)fy_node_sequence_item_count(value)
+                                      : 0;
+  size_t count = (size_t)fy_node_mapping_item_count(m);
+  for (size_t i = 0; i < n_sources || (!n_sources && i == 0); i++) {
+    struct fy_node *src = single ? value
+                          : n_sources ? fy_node_sequence_get_by_index(value, (int)i)
+                                      : NULL;
+    if (!src || !fy_node_is_mapping(src)) {
+      yaml_cursor at = {.node = NULL, .line = 1, .col = 1, .path = ""};
+      if (!node_location(src ? src : value, &at.line, &at.col))
+        node_location(m, &at.line, &at.col);
+      return yaml_error(r, &at, "a merge key (<<) takes a mapping or a sequence of mappings");
+    }
+    count += (size_t)fy_node_mapping_item_count(src);
+  }
+  key_ref *refs = malloc((count ? count : 1) * sizeof *refs);
+  if (!refs) return LHD_ENOMEM;
+  size_t n = 0;
+  collect_keys(m, 0, refs, &n);
+  for (size_t i = 0; i < n_sources; i++)
+    collect_keys(single ? value : fy_node_sequence_get_by_index(value, (int)i), i + 1, refs, &n);
+  qsort(refs, n, sizeof *refs, compare_key_refs);
+  int status = LHD_OK;
+  for (size_t i = 0; i < n && !status; i++) {
+    bool first = i == 0 || refs[i].len != refs[i - 1].len ||
+                 memcmp(refs[i].text, refs[i - 1].text, refs[i].len);
+    if (!first || refs[i].rank == 0) continue;
+    /* copies keep the tokens, so errors in merged keys point at where they were written */
+    struct fy_node *k = fy_node_copy(r->doc, fy_node_pair_key(refs[i].pair));
+    struct fy_node *v = fy_node_copy(r->doc, fy_node_pair_value(refs[i].pair));
+    if (!k || !v || fy_node_mapping_append(m, k, v)) {
+      fy_node_free(k);
+      fy_node_free(v);
+      status = LHD_ENOMEM;
+    }
+  }
+  free(refs);
+  if (!status) { /* unlinks and frees the pair and its key, returns the value */
+    struct fy_node *removed = fy_node_mapping_remove_by_key(m, fy_node_pair_key(merge));
+    if (!removed) return LHD_ENOMEM;
+    fy_node_free(removed);
+  }
+  return status;
+}
+
+/* Perform every merge below n, innermost first. */
+static int merge_keys(yaml_reader *r, struct fy_node *n, int depth) {
+  if (!n || depth > YAML_ALIAS_DEPTH_MAX) return LHD_OK;
+  void *iter = NULL;
+  int status = LHD_OK;
+  if (fy_node_is_sequence(n)) {
+    struct fy_node *item;
+    while (!status && (item = fy_node_sequence_iterate(n, &iter)))
+      status = merge_keys(r, item, depth + 1);
+    return status;
+  }
+  if (!fy_node_is_mapping(n)) return LHD_OK;
+  struct fy_node_pair *pair, *merge = NULL;
+  while (!status && (pair = fy_node_mapping_iterate(n, &iter))) {
+    struct fy_node *key = fy_node_pair_key(pair);
+    const char *text = key && fy_node_is_scalar(key) ? fy_node_get_scalar0(key) : NULL;
+    if (text && !strcmp(text, MERGE_KEY)) merge = pair;
+    status = merge_keys(r, fy_node_pair_value(pair), depth + 1);
+  }
+  return status || !merge ? status : merge_pair(r, n, merge);
+}
+
+typedef struct {
+  yaml_reader *r;
+  size_t nodes;                                /* nodes with aliases expanded, so far */
+  size_t anchors, aliases;                     /* in the file */
+  bool resolve;                                /* an alias was seen */
+  bool merges;                                 /* a merge key was renamed */
+  bool in_alias;                               /* walking the expansion of an alias: */
+  yaml_cursor alias;                           /* the outermost alias being expanded */
+  struct fy_node *stack[YAML_ALIAS_DEPTH_MAX]; /* the ancestors of the node walked */
+} alias_walk;
+
+/* Walk the unresolved document, following aliases, before libfyaml expands them: an alias
+ * must name an earlier anchor that does not contain it, and the expanded document must stay
+ * small (nested aliases grow exponentially) and shallow; no mapping may repeat a key; merge
+ * keys are renamed. `path` is NULL inside an alias (its nodes were checked where written). */
+static int walk_aliases(alias_walk *w, struct fy_node *n, int depth, const char *path) {
+  if (!n) return LHD_OK;
+  yaml_cursor here = {.node = n, .line = 1, .col = 1, .path = ""};
+  if (path) {
+    snprintf(here.path, sizeof here.path, "%s", path);
+    node_location(n, &here.line, &here.col);
+  }
+  const yaml_cursor *at = w->in_alias ? &w->alias : &here;
+  if (++w->nodes > YAML_EXPANDED_NODES_MAX)
+    return yaml_error(w->r, at, w->in_alias ? "aliases expand the document to more than %d nodes"
+                                            : "the document has more than %d nodes",
+                      YAML_EXPANDED_NODES_MAX);
+  if (depth >= YAML_ALIAS_DEPTH_MAX)
+    return yaml_error(w->r, at, "nested deeper than %d levels with aliases expanded",
+                      YAML_ALIAS_DEPTH_MAX);
+  w->stack[depth] = n;
+  /* libfyaml looks anchors up one by one: bound anchors x aliases */
+  if (path && !fy_node_is_alias(n) && fy_node_get_anchor(n) && ++w->anchors > YAML_ANCHORS_MAX)
+    return yaml_error(w->r, at, "more than %d anchors", YAML_ANCHORS_MAX);
+  if (fy_node_is_alias(n)) {
+    w->resolve = true;
+    const char *name = fy_node_get_scalar0(n);
+    if (path && ++w->aliases > YAML_ALIASES_MAX)
+      return yaml_error(w->r, at, "more than %d aliases", YAML_ALIASES_MAX);
+    struct fy_node *target = fy_node_resolve_alias(n);
+    if (!target)
+      return yaml_error(w->r, at, "alias '*%s' has no anchor '&%s' before it", name ? name : "",
+                        name ? name : "");
+    const struct fy_mark *use = node_mark(n), *def = node_mark(target);
+    if (use && def && def->input_pos > use->input_pos)
+      return yaml_error(w->r, at, "alias '*%s' comes before its anchor '&%s'", name ? name : "",
+                        name ? name : "");
+    for (int k = 0; k < depth; k++)
+      if (w->stack[k] == target)
+        return yaml_error(w->r, at, "alias '*%s' refers to a node that contains it",
+                          name ? name : "");
+    bool outer = !w->in_alias;
+    if (outer) {
+      w->alias = here;
+      w->in_alias = true;
+    }
+    int status = walk_aliases(w, target, depth + 1, NULL);
+    if (outer) w->in_alias = false;
+    return status;
+  }
+  char child[YAML_PATH_MAX];
+  void *iter = NULL;
+  int status = LHD_OK;
+  if (fy_node_is_mapping(n)) {
+    if (path) status = check_duplicates(w->r, n, path);
+    struct fy_node_pair *pair;
+    while (!status && (pair = fy_node_mapping_iterate(n, &iter))) {
+      struct fy_node *key = fy_node_pair_key(pair);
+      const char *text = key && fy_node_is_scalar(key) && !fy_node_is_alias(key)
+                             ? fy_node_get_scalar0(key)
+                             : NULL;
+      if (path && text && !strcmp(text, "<<") && fy_node_get_style(key) == FYNS_PLAIN) {
+        struct fy_node *mark = fy_node_create_scalar(w->r->doc, MERGE_KEY, FY_NT);
+        if (!mark || fy_node_pair_set_key(pair, mark)) return LHD_ENOMEM;
+        key = mark;
+        text = "<<"; /* the old key, and its text, are freed */
+        w->merges = true;
+      }
+      if (path) append_path(child, path, path[0] ? ".%s" : "%s", text ? text : "?", 0);
+      status = walk_aliases(w, key, depth + 1, path ? child : NULL);
+      if (!status)
+        status = walk_aliases(w, fy_node_pair_value(pair), depth + 1, path ? child : NULL);
+    }
+  } else if (fy_node_is_sequence(n)) {
+    struct fy_node *item;
+    for (size_t i = 0; !status && (item = fy_node_sequence_iterate(n, &iter)); i++) {
+      if (path) append_path(child, path, "[%zu]", NULL, i);
+      status = walk_aliases(w, item, depth + 1, path ? child : NULL);
+    }
+  }
+  return status;
+}
+
 int yaml_reader_open(yaml_reader *r, const char *path, char *message, size_t message_size,
                      yaml_cursor *root) {
   memset(r, 0, sizeof *r);
+  memset(root, 0, sizeof *root);
   r->file = path;
   r->message = message;
   r->message_size = message_size;
   if (message && message_size) message[0] = '\0';
-  FILE *probe = fopen(path, "r");
-  if (!probe) {
-    snprintf(message, message_size, "%s: error: cannot read: %s", path, strerror(errno));
+  int status = read_file(r, path);
+  if (!status) status = check_encoding(r, (const unsigned char *)r->text, r->text_size);
+  if (status) {
     r->failed = true;
-    return LHD_EIO;
+    return status;
   }
-  fclose(probe);
   struct fy_diag_cfg dcfg;
   fy_diag_cfg_default(&dcfg);
   dcfg.fp = NULL;
@@ -72,20 +432,62 @@ int yaml_reader_open(yaml_reader *r, const char *path, char *message, size_t mes
   struct fy_diag *diag = fy_diag_create(&dcfg);
   if (!diag) return LHD_ENOMEM;
   fy_diag_set_collect_errors(diag, true);
-  struct fy_parse_cfg cfg = {.search_path = NULL, .flags = FYPCF_QUIET, .userdata = NULL,
-                             .diag = diag};
-  r->doc = fy_document_build_from_file(&cfg, path);
-  if (!r->doc) {
-    void *iter = NULL;
-    struct fy_diag_error *err = fy_diag_errors_iterate(diag, &iter);
-    yaml_cursor where = {.node = NULL, .line = err ? err->line + 1 : 1,
-                         .col = err ? err->column + 1 : 1, .path = ""};
-    yaml_error(r, &where, "YAML syntax: %s", err && err->msg ? err->msg : "cannot parse");
+  /* duplicate keys are found by check_duplicates in linear time */
+  struct fy_parse_cfg cfg = {.search_path = NULL,
+                             .flags = FYPCF_QUIET | FYPCF_ALLOW_DUPLICATE_KEYS,
+                             .userdata = NULL, .diag = diag};
+  r->parser = fy_parser_create(&cfg);
+  if (!r->parser || fy_parser_set_string(r->parser, r->text, r->text_size)) {
     fy_diag_destroy(diag);
-    return LHD_EPARSE;
+    return LHD_ENOMEM;
+  }
+  r->doc = fy_parse_load_document(r->parser);
+  if (!r->doc) {
+    if (fy_parser_get_stream_error(r->parser)) {
+      status = syntax_error(r, diag, "cannot parse");
+    } else {
+      yaml_cursor where = {.node = NULL, .line = 1, .col = 1, .path = ""};
+      status = yaml_error(r, &where, "empty document");
+    }
+    fy_diag_destroy(diag);
+    return status;
+  }
+  /* exactly one document: the next event must end the stream */
+  struct fy_event *ev = fy_parser_parse(r->parser);
+  if (ev && ev->type == FYET_DOCUMENT_START) {
+    /* located at its '---', or else (after '...') at its first node */
+    const struct fy_mark *mark = fy_event_start_mark(ev);
+    struct fy_event *next = NULL;
+    if (!mark) {
+      next = fy_parser_parse(r->parser);
+      mark = next ? fy_event_start_mark(next) : NULL;
+    }
+    yaml_cursor where = {.node = NULL, .line = mark ? mark->line + 1 : 1,
+                         .col = mark ? mark->column + 1 : 1, .path = ""};
+    if (!mark && fy_parser_get_stream_error(r->parser))
+      status = syntax_error(r, diag, "cannot parse");
+    else
+      status = yaml_error(r, &where, "a second YAML document (a file holds one: merge it into the "
+                                     "first or remove it)");
+    if (next) fy_parser_event_free(r->parser, next);
+  } else if (!ev && fy_parser_get_stream_error(r->parser)) {
+    status = syntax_error(r, diag, "cannot parse");
+  }
+  if (ev) fy_parser_event_free(r->parser, ev);
+  if (!status) {
+    alias_walk *w = calloc(1, sizeof *w);
+    if (!w) status = LHD_ENOMEM;
+    else {
+      w->r = r;
+      status = walk_aliases(w, fy_document_root(r->doc), 0, "");
+      if (!status && w->resolve && fy_document_resolve(r->doc))
+        status = syntax_error(r, diag, "cannot resolve the aliases");
+      if (!status && w->merges) status = merge_keys(r, fy_document_root(r->doc), 0);
+      free(w);
+    }
   }
   fy_diag_destroy(diag);
-  memset(root, 0, sizeof *root);
+  if (status) return status;
   root->node = fy_document_root(r->doc);
   root->line = 1;
   root->col = 1;
@@ -95,8 +497,14 @@ int yaml_reader_open(yaml_reader *r, const char *path, char *message, size_t mes
 }
 
 void yaml_reader_close(yaml_reader *r) {
-  if (r->doc) fy_document_destroy(r->doc);
+  if (r->doc && r->parser) fy_parse_document_destroy(r->parser, r->doc);
+  else if (r->doc) fy_document_destroy(r->doc);
   r->doc = NULL;
+  if (r->parser) fy_parser_destroy(r->parser);
+  r->parser = NULL;
+  free(r->text);
+  r->text = NULL;
+  r->text_size = 0;
   for (size_t i = 0; i < r->n_provenance; i++) {
     free(r->provenance[i].key);
     free(r->provenance[i].source);
@@ -147,14 +555,6 @@ int yaml_expect_sequence(yaml_reader *r, const yaml_cursor *c, size_t *count) {
   if (!yaml_is_sequence(c)) return yaml_error(r, c, "expected a sequence, found %s", type_name(c));
   *count = (size_t)fy_node_sequence_item_count(c->node);
   return LHD_OK;
-}
-
-static void append_path(char *dst, const char *base, const char *fmt, const char *key, size_t i) {
-  char part[128];
-  if (key) snprintf(part, sizeof part, fmt, key);
-  else snprintf(part, sizeof part, fmt, i);
-  if (snprintf(dst, YAML_PATH_MAX, "%s%s", base, part) >= YAML_PATH_MAX)
-    dst[YAML_PATH_MAX - 1] = '\0'; /* a truncated path still locates the key */
 }
 
 int yaml_child(yaml_reader *r, const yaml_cursor *c, const char *key, bool required,
@@ -228,7 +628,12 @@ static int scalar_number(yaml_reader *r, const yaml_cursor *c, double *out) {
   double v = strtod(text, &end);
   if (end == text || *end) return yaml_error(r, c, "expected a number, found '%s'", text);
   /* strtod also accepts inf and nan: refuse them too */
-  if (!isfinite(v) || errno == ERANGE) return yaml_error(r, c, "non-finite number '%s'", text);
+  if (!isfinite(v) && errno != ERANGE) return yaml_error(r, c, "non-finite number '%s'", text);
+  if (!isfinite(v)) return yaml_error(r, c, "number '%s' is too large (out of range)", text);
+  /* an underflow (to 0 or to a subnormal) or a value too small to be a physical input */
+  if ((errno == ERANGE || v != 0.0) && fabs(v) < 1e-300)
+    return yaml_error(r, c, "number '%s' is too small (magnitude below 1e-300; write 0 for zero)",
+                      text);
   *out = v;
   return LHD_OK;
 }

@@ -14,12 +14,23 @@
 
 struct fy_document;
 struct fy_node;
+struct fy_parser;
 
 #define YAML_PATH_MAX 256
 
+/* Limits on what a file may make the reader do (yaml_reader_open). */
+#define YAML_FILE_MAX_BYTES (64u << 20)  /* larger files are refused */
+#define YAML_EXPANDED_NODES_MAX 100000   /* nodes after expanding aliases (billion laughs) */
+#define YAML_ALIAS_DEPTH_MAX 128         /* nesting of a document with its aliases expanded */
+#define YAML_ANCHORS_MAX 1000            /* anchors (&name) in a file */
+#define YAML_ALIASES_MAX 1000            /* aliases (*name) in a file */
+
 typedef struct {
   const char *file;          /* file name used in messages */
-  struct fy_document *doc;   /* owned */
+  struct fy_document *doc;   /* owned; resolved: aliases and merge keys (<<) expanded */
+  struct fy_parser *parser;  /* owned; the document's tokens point into text */
+  char *text;                /* [text_size] the file's bytes, owned */
+  size_t text_size;
   char *message;             /* caller's buffer for the first error */
   size_t message_size;
   bool failed;
@@ -34,7 +45,11 @@ typedef struct {
   char path[YAML_PATH_MAX];  /* dotted key path, e.g. connections[3].kz */
 } yaml_cursor;
 
-/* Parse `path`; *root is the document root. Errors: LHD_EIO (unreadable), LHD_EPARSE (syntax). */
+/* Parse `path`, which must hold one YAML document in valid UTF-8 (no NUL or other control
+ * characters but tab, CR and LF); anchors, aliases and merge keys (<<) are resolved, and a
+ * repeated key is an error. *root is the document root. Errors: LHD_EIO (unreadable, a
+ * directory), LHD_EPARSE (encoding, syntax, a second document, duplicate key, alias problems),
+ * LHD_ENOMEM. */
 int yaml_reader_open(yaml_reader *r, const char *path, char *message, size_t message_size,
                      yaml_cursor *root);
 /* Free the document and any provenance not taken; safe on a failed open. */

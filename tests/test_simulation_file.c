@@ -154,6 +154,16 @@ static void test_errors(void **state) {
   expect_error("simulation:\n  friction:\n    - {connection: seat}\n",
                "missing key 'force' (key simulation.friction[0])");
   expect_error("simulation:\n  seed: -1\n", "(key simulation.seed)");
+  /* integers are range-checked as doubles before their cast (no undefined behaviour) */
+  expect_error("simulation:\n  seed: 1e30\n",
+               "bad.yaml:7:9: error: seed must be a whole number 0-2^53, found 1e+30 "
+               "(key simulation.seed)");
+  expect_error("simulation:\n  bucket: {passes: 1e30}\n",
+               "bad.yaml:7:20: error: passes must be a whole number 0-10000, found 1e+30 "
+               "(key simulation.bucket.passes)");
+  expect_error("simulation:\n  duration: 1e-320\n",
+               "bad.yaml:7:13: error: number '1e-320' is too small (magnitude below 1e-300; "
+               "write 0 for zero) (key simulation.duration)");
   expect_error("simulation:\n  tyre_lift_off: maybe\n", "(key simulation.tyre_lift_off)");
 }
 

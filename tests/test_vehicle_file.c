@@ -189,6 +189,48 @@ static void test_errors(void **state) {
       {"name: t\n", "name: [t]\n", LHD_EPARSE, "1:1: error: expected a string, found a sequence (key name)"},
       {"connections:\n", "gravity: high\nconnections:\n", LHD_EPARSE,
        "8:10: error: expected a number, found 'high' (key gravity)"},
+      /* syntax errors where libfyaml finds them (its locations are 1-based already) */
+      {"mass: 100", "mass: @x", LHD_EPARSE,
+       "variant.yaml:4:11: error: YAML syntax: plain scalar cannot start with '@'"},
+      {"mass: 100", "mass: 1: 2", LHD_EPARSE,
+       "variant.yaml:4:12: error: YAML syntax: invalid nested block mapping on the same line"},
+      {"cg: [0, 0, 1]", "cg: [0, 0, 1", LHD_EPARSE,
+       "variant.yaml:7:5: error: YAML syntax: wrongly indented flow sequence"},
+      /* a repeated key is named, with its path */
+      {"    mass: 100\n", "    mass: 100\n    mass: 200\n", LHD_EPARSE,
+       "variant.yaml:5:5: error: duplicate key 'mass' (key bodies[0].mass)"},
+      /* (a quoted scalar is located at its first character, after the quote) */
+      {"point: [0, 0, 0]", "point_a: {x: 1, \"x\": 2}", LHD_EPARSE,
+       "variant.yaml:12:22: error: duplicate key 'x' (key connections[0].point_a.x)"},
+      /* one document per file */
+      {"    c: 2000\n", "    c: 2000\n---\nname: other\n", LHD_EPARSE,
+       "variant.yaml:21:1: error: a second YAML document (a file holds one: merge it into the "
+       "first or remove it)"},
+      {"    c: 2000\n", "    c: 2000\n...\nname: other\n", LHD_EPARSE,
+       "variant.yaml:22:1: error: a second YAML document"},
+      {"    c: 2000\n", "    c: 2000\n...\n# the end\n", LHD_OK, ""},
+      /* the direction given twice, even as 0 */
+      {"    axis: z\n", "    axis: z\n    kz: 0\n", LHD_EPARSE,
+       "variant.yaml:18:11: error: axis z: stiffness or damping given twice (key connections[1].axis)"},
+      {"    axis: z\n", "    cz: 0\n    axis: z\n", LHD_EPARSE,
+       "variant.yaml:19:11: error: axis z: stiffness or damping given twice (key connections[1].axis)"},
+      {"    axis: z\n", "    kx: 0\n    axis: z\n", LHD_OK, ""},
+      /* numbers too small to be an input, or out of range (not "non-finite") */
+      {"mass: 100", "mass: 1e-320", LHD_EPARSE,
+       "variant.yaml:4:11: error: number '1e-320' is too small (magnitude below 1e-300; write 0 "
+       "for zero) (key bodies[0].mass)"},
+      {"mass: 100", "mass: 1e-301", LHD_EPARSE,
+       "variant.yaml:4:11: error: number '1e-301' is too small"},
+      {"mass: 100", "mass: 1e-400", LHD_EPARSE,
+       "variant.yaml:4:11: error: number '1e-400' is too small"},
+      {"cg: [0, 0, 1]", "cg: [0, -2e-310, 1]", LHD_EPARSE,
+       "variant.yaml:5:13: error: number '-2e-310' is too small (magnitude below 1e-300; write 0 "
+       "for zero) (key bodies[0].cg[1])"},
+      {"mass: 100", "mass: 1e400", LHD_EPARSE,
+       "variant.yaml:4:11: error: number '1e400' is too large (out of range) (key bodies[0].mass)"},
+      {"mass: 100", "mass: .NaN", LHD_EPARSE, "4:11: error: non-finite number '.NaN'"},
+      {"mass: 100", "mass: 1e-300", LHD_OK, ""},
+      {"cg: [0, 0, 1]", "cg: [0, 0e-400, 1]", LHD_OK, ""},
   };
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
     char msg[1024] = "";
@@ -203,10 +245,76 @@ static void test_errors(void **state) {
   char msg[1024];
   assert_int_equal(load_variant("cg: [0, 0, 1]", "cg: [0, 0, 1", msg, sizeof msg), LHD_EPARSE);
   assert_non_null(strstr(msg, "YAML syntax"));
-  /* an unreadable file */
+  /* an unreadable file, a directory */
   lhd_vehicle veh;
   assert_int_equal(lhd_vehicle_file_load("no-such-file.yaml", &veh, msg, sizeof msg), LHD_EIO);
   assert_non_null(strstr(msg, "no-such-file.yaml: error: cannot read"));
+  assert_int_equal(lhd_vehicle_file_load(".", &veh, msg, sizeof msg), LHD_EIO);
+  assert_string_equal(msg, ".: error: cannot read: Is a directory");
+  /* an empty file */
+  write_text_file("empty.yaml", "# nothing\n");
+  assert_int_equal(lhd_vehicle_file_load("empty.yaml", &veh, msg, sizeof msg), LHD_EPARSE);
+  assert_string_equal(msg, "empty.yaml:1:1: error: empty document");
+}
+
+/* base with `from` replaced by the n bytes at `to` (which may hold NUL), parsed; the message
+ * must be exactly `expect`. */
+static void expect_bytes(const char *from, const char *to, size_t n, const char *expect) {
+  const char *at = strstr(base, from);
+  assert_non_null(at);
+  FILE *f = fopen("bytes.yaml", "wb");
+  assert_non_null(f);
+  fwrite(base, 1, (size_t)(at - base), f);
+  fwrite(to, 1, n, f);
+  fputs(at + strlen(from), f);
+  fclose(f);
+  char msg[1024] = "";
+  lhd_vehicle veh;
+  int status = lhd_vehicle_file_load("bytes.yaml", &veh, msg, sizeof msg);
+  if (!status) lhd_vehicle_free(&veh);
+  if (status != LHD_EPARSE || strcmp(msg, expect)) {
+    print_error("status %d, message '%s'\n  expected '%s'\n", status, msg, expect);
+    fail();
+  }
+}
+
+#define EXPECT_BYTES(from, to, expect) expect_bytes(from, to, sizeof to - 1, expect)
+
+/* The whole file is checked as UTF-8 before libfyaml sees it (some invalid UTF-8 after a '%'
+ * directive made it loop forever); the first bad byte is located in characters. */
+static void test_encoding(void **state) {
+  (void)state;
+  EXPECT_BYTES("name: t\n", "name: t\ndescription: caf\xe9 au lait\n",
+               "bytes.yaml:2:17: error: invalid UTF-8: incomplete sequence (byte 0xE9)");
+  EXPECT_BYTES("name: t\n", "name: t\ndescription: \"M\xc3\xbcller \xe2\x80\x94 \xc0\xaf\"\n",
+               "bytes.yaml:2:24: error: invalid UTF-8: overlong encoding (byte 0xC0)");
+  EXPECT_BYTES("name: t\n", "name: t\ndescription: x\xe0\x80\xaf\n",
+               "bytes.yaml:2:15: error: invalid UTF-8: overlong encoding (byte 0xE0)");
+  EXPECT_BYTES("name: t\n", "name: t\ndescription: x\xf0\x82\x82\xac\n",
+               "bytes.yaml:2:15: error: invalid UTF-8: overlong encoding (byte 0xF0)");
+  EXPECT_BYTES("name: t\n", "name: t\ndescription: x\xed\xa0\x80\n",
+               "bytes.yaml:2:15: error: invalid UTF-8: surrogate U+D800");
+  EXPECT_BYTES("name: t\n", "name: t\ndescription: x\xf4\x90\x80\x80\n",
+               "bytes.yaml:2:15: error: invalid UTF-8: code point above U+10FFFF");
+  EXPECT_BYTES("name: t\n", "name: t\ndescription: x\x80\n",
+               "bytes.yaml:2:15: error: invalid UTF-8: stray continuation byte 0x80");
+  EXPECT_BYTES("name: t\n", "name: t\ndescription: x\xff\n",
+               "bytes.yaml:2:15: error: invalid UTF-8: byte 0xFF");
+  EXPECT_BYTES("    c: 2000\n", "    c: 2000\xc3",
+               "bytes.yaml:20:12: error: invalid UTF-8: incomplete sequence (byte 0xC3)");
+  /* libfyaml stops at a NUL without a word: the rest of the file would be ignored */
+  EXPECT_BYTES("    c: 2000\n", "    c: 2000\n\0axis: x\n",
+               "bytes.yaml:21:1: error: NUL byte (not a text file?)");
+  EXPECT_BYTES("    c: 2000\n", "    c: 2000\x1b\n",
+               "bytes.yaml:20:12: error: control character U+001B");
+  /* CR LF and lone CR end lines; the largest code point and a byte order mark are fine */
+  EXPECT_BYTES("name: t\n", "name: t\r\ndescription: \xef\xbb\xbf\xf4\x8f\xbf\xbf \xc0\n",
+               "bytes.yaml:2:17: error: invalid UTF-8: overlong encoding (byte 0xC0)");
+  EXPECT_BYTES("name: t\n", "name: t\rdescription: \xc1\n",
+               "bytes.yaml:2:14: error: invalid UTF-8: overlong encoding (byte 0xC1)");
+  EXPECT_BYTES("name: t\n", "\xef\xbb\xbfname: t\n\x7f: 1\n",
+               "bytes.yaml:2:1: error: unknown key '\x7f' (expected one of: name, description, "
+               "gravity, bodies, connections, load_cases, seat, operating_forces, source)");
 }
 
 static void test_payload_and_seat(void **state) {
@@ -496,10 +604,171 @@ static void test_extended_errors(void **state) {
                               "(key connections[1].maxwell[0])"));
 }
 
+/* Anchors, aliases and merge keys: one tyre block, written once in the first tyre's merge key,
+ * serves all four tyres; a mount is repeated with an alias merge; a vector is an alias. */
+static const char anchored[] =
+    "name: anchored\n"                                                  /* 1 */
+    "bodies:\n"                                                         /* 2 */
+    "  - name: frame\n"                                                 /* 3 */
+    "    mass: 1000\n"                                                  /* 4 */
+    "    cg: [0, 0, 1]\n"                                               /* 5 */
+    "    inertia: [100, 200, 300]\n"                                    /* 6 */
+    "    dofs: [z, rx, ry]\n"                                           /* 7 */
+    "  - name: cab\n"                                                   /* 8 */
+    "    mass: 200\n"                                                   /* 9 */
+    "    cg: &cab_cg [0, 0, 2]\n"                                       /* 10 */
+    "    dofs: [z]\n"                                                   /* 11 */
+    "connections:\n"                                                    /* 12 */
+    "  - name: tyre_fl\n"                                               /* 13 */
+    "    <<: &tyre\n"                                                   /* 14 */
+    "      a: frame\n"                                                  /* 15 */
+    "      b: road\n"                                                   /* 16 */
+    "      kz: {value: 1.0e6, source: tyre data sheet}\n"               /* 17 */
+    "      cz: 3000\n"                                                  /* 18 */
+    "      rolling: {kx: 1.6e6, ky: 1.4e6, c_kappa: 16, c_alpha: 6}\n"  /* 19 */
+    "    point: [1.5, 1, 0]\n"                                          /* 20 */
+    "  - {name: tyre_fr, <<: *tyre, point: [1.5, -1, 0]}\n"             /* 21 */
+    "  - name: tyre_rl\n"                                               /* 22 */
+    "    <<: *tyre\n"                                                   /* 23 */
+    "    point: [-1.5, 1, 0]\n"                                         /* 24 */
+    "  - name: tyre_rr\n"                                               /* 25 */
+    "    <<: *tyre\n"                                                   /* 26 */
+    "    point: [-1.5, -1, 0]\n"                                        /* 27 */
+    "    cz: 3500\n"                                                    /* 28 */
+    "  - &mount\n"                                                      /* 29 */
+    "    name: mount_front\n"                                           /* 30 */
+    "    a: cab\n"                                                      /* 31 */
+    "    b: frame\n"                                                    /* 32 */
+    "    point: [0.5, 0, 1.5]\n"                                        /* 33 */
+    "    axis: z\n"                                                     /* 34 */
+    "    k: 2.0e5\n"                                                    /* 35 */
+    "    c: 1000\n"                                                     /* 36 */
+    "  - <<: *mount\n"                                                  /* 37 */
+    "    name: mount_rear\n"                                            /* 38 */
+    "    point: [-0.5, 0, 1.5]\n"                                       /* 39 */
+    "seat: {body: cab, point: *cab_cg}\n";                              /* 40 */
+
+static void test_anchors(void **state) {
+  (void)state;
+  char msg[1024];
+  write_text_file("anchored.yaml", anchored);
+  lhd_vehicle veh;
+  int status = lhd_vehicle_file_load("anchored.yaml", &veh, msg, sizeof msg);
+  if (status) print_error("%s\n", msg);
+  assert_int_equal(status, LHD_OK);
+  assert_int_equal(veh.n_connections, 6);
+  static const double x[4] = {1.5, 1.5, -1.5, -1.5}, y[4] = {1, -1, 1, -1};
+  static const char *const names[4] = {"tyre_fl", "tyre_fr", "tyre_rl", "tyre_rr"};
+  for (size_t i = 0; i < 4; i++) {
+    const lhd_connection *t = &veh.connections[i];
+    char key[64];
+    assert_string_equal(t->name, names[i]);
+    assert_int_equal(t->body_a, 0);
+    assert_int_equal(t->body_b, LHD_ROAD);
+    assert_true(t->k[LHD_DOF_Z] == 1.0e6);
+    assert_true(t->c[LHD_DOF_Z] == (i == 3 ? 3500.0 : 3000.0)); /* tyre_rr's own cz wins */
+    assert_int_equal(t->rolling.enabled, 1);
+    assert_true(t->rolling.carcass_k[0] == 1.6e6 && t->rolling.carcass_k[1] == 1.4e6);
+    assert_true(t->rolling.slip_per_load[0] == 16.0 && t->rolling.slip_per_load[1] == 6.0);
+    assert_true(t->point_a_m[0] == x[i] && t->point_a_m[1] == y[i] && t->point_a_m[2] == 0.0);
+    assert_int_equal(t->track, y[i] > 0 ? LHD_TRACK_LEFT : LHD_TRACK_RIGHT);
+    snprintf(key, sizeof key, "connections[%zu].kz", i);
+    assert_string_equal(source_of(&veh, key), "tyre data sheet");
+  }
+  const lhd_connection *front = &veh.connections[4], *rear = &veh.connections[5];
+  assert_string_equal(front->name, "mount_front");
+  assert_string_equal(rear->name, "mount_rear");
+  assert_string_equal(rear->param, "mount_rear");
+  assert_int_equal(rear->body_a, 1);
+  assert_int_equal(rear->body_b, 0);
+  assert_true(rear->k[LHD_DOF_Z] == 2.0e5 && rear->c[LHD_DOF_Z] == 1000.0);
+  assert_true(rear->point_a_m[0] == -0.5 && front->point_a_m[0] == 0.5);
+  assert_int_equal(veh.seat_body, 1);
+  assert_true(veh.seat_point_m[0] == 0.0 && veh.seat_point_m[2] == 2.0);
+  lhd_vehicle_free(&veh);
+
+  /* a sequence of merged mappings: the earlier one wins */
+  assert_int_equal(load_edit(anchored, "    <<: *tyre\n    point: [-1.5, 1, 0]\n",
+                             "    <<: [{cz: 1234}, *tyre]\n    point: [-1.5, 1, 0]\n", msg,
+                             sizeof msg),
+                   LHD_OK);
+  write_text_file("anchored2.yaml", "name: a2\nbodies:\n  - &b {name: frame, mass: 10, cg: [0, 0, 1], "
+                                    "dofs: [z]}\nconnections:\n  - {name: c, a: frame, b: road, "
+                                    "point: [0, 0, 0], <<: [{kz: 7}, {kz: 8, cz: 9}]}\n");
+  assert_int_equal(lhd_vehicle_file_load("anchored2.yaml", &veh, msg, sizeof msg), LHD_OK);
+  assert_true(veh.connections[0].k[LHD_DOF_Z] == 7.0 && veh.connections[0].c[LHD_DOF_Z] == 9.0);
+  lhd_vehicle_free(&veh);
+}
+
+static void test_anchor_errors(void **state) {
+  (void)state;
+  static const error_case cases[] = {
+      /* an error inside the block is located in the block, with the path of the use */
+      {"kz: {value: 1.0e6", "kz: {value: -1.0e6", LHD_EPARSE,
+       "variant.yaml:17:7: error: must not be negative, found -1e+06 (key connections[0].kz)"},
+      {"      cz: 3000\n", "      cz: 3000\n      kq: 1\n", LHD_EPARSE,
+       "variant.yaml:19:7: error: unknown key 'kq' (expected one of: name, param, a, b, point, "
+       "point_a, point_b, kx, ky, kz, krx, kry, krz, cx, cy, cz, crx, cry, crz, axis, k, c, "
+       "rigid, maxwell, rolling, track, stroke, source) (key connections[0])"},
+      /* ... and through an alias, still in the block where the copied key was written */
+      {"    name: mount_rear\n", "    name: mount_rear\n    kz: 5\n", LHD_EPARSE,
+       "variant.yaml:34:11: error: axis z: stiffness or damping given twice (key connections[5].axis)"},
+      {"    point: [-1.5, -1, 0]\n", "    point: [-1.5, -1, 0]\n    a: cab\n", LHD_OK, ""},
+      {"    point: [-1.5, -1, 0]\n", "    point: [-1.5, -1, 0]\n    b: tarmac\n", LHD_EPARSE,
+       "variant.yaml:28:8: error: connection to unknown body 'tarmac' (key connections[3].b)"},
+      /* alias problems (libfyaml locates an alias at its name, after the '*') */
+      {"    <<: *tyre\n    point: [-1.5, 1", "    <<: *tyres\n    point: [-1.5, 1", LHD_EPARSE,
+       "variant.yaml:23:10: error: alias '*tyres' has no anchor '&tyres' before it "
+       "(key connections[2].<<)"},
+      {"cg: [0, 0, 1]", "cg: *cab_cg", LHD_EPARSE,
+       "variant.yaml:5:10: error: alias '*cab_cg' comes before its anchor '&cab_cg' "
+       "(key bodies[0].cg)"},
+      {"    point: [0.5, 0, 1.5]\n", "    point: [0.5, 0, 1.5]\n    maxwell: [*mount]\n",
+       LHD_EPARSE,
+       "variant.yaml:34:16: error: alias '*mount' refers to a node that contains it "
+       "(key connections[4].maxwell[0])"},
+      {"    <<: *tyre\n    point: [-1.5, 1", "    <<: 5\n    point: [-1.5, 1", LHD_EPARSE,
+       "variant.yaml:23:9: error: a merge key (<<) takes a mapping or a sequence of mappings"},
+      {"    <<: *tyre\n    point: [-1.5, 1", "    <<: [*tyre, 5]\n    point: [-1.5, 1",
+       LHD_EPARSE,
+       "variant.yaml:23:17: error: a merge key (<<) takes a mapping or a sequence of mappings"},
+      {"    <<: *tyre\n    point: [-1.5, 1", "    <<: *tyre\n    <<: *mount\n    point: [-1.5, 1",
+       LHD_EPARSE, "variant.yaml:24:5: error: duplicate key '<<' (key connections[2].<<)"},
+  };
+  int failures = 0;
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    char msg[1024] = "";
+    int status = load_edit(anchored, cases[i].from, cases[i].to, msg, sizeof msg);
+    if (status != cases[i].status || !strstr(msg, cases[i].expect)) {
+      print_error("case %zu: status %d, message '%s'\n  expected '%s'\n", i, status, msg,
+                  cases[i].expect);
+      failures++;
+    }
+  }
+  assert_int_equal(failures, 0);
+  /* nested aliases that would expand to 10^6 nodes are refused before libfyaml expands them */
+  char text[4096];
+  int len = snprintf(text, sizeof text, "name: laughs\ndescription: &l0 [a, a, a, a, a, a, a, a, a, a]\n"
+                                        "bodies:\n");
+  for (int i = 1; i <= 6; i++)
+    len += snprintf(text + len, sizeof text - (size_t)len,
+                    "  - &l%d [*l%d, *l%d, *l%d, *l%d, *l%d, *l%d, *l%d, *l%d, *l%d, *l%d]\n", i,
+                    i - 1, i - 1, i - 1, i - 1, i - 1, i - 1, i - 1, i - 1, i - 1, i - 1);
+  write_text_file("laughs.yaml", text);
+  char msg[1024];
+  lhd_vehicle veh;
+  assert_int_equal(lhd_vehicle_file_load("laughs.yaml", &veh, msg, sizeof msg), LHD_EPARSE);
+  assert_string_equal(msg, "laughs.yaml:7:46: error: aliases expand the document to more than "
+                           "100000 nodes (key bodies[3][7])");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_valid_file),
       cmocka_unit_test(test_errors),
+      cmocka_unit_test(test_encoding),
+      cmocka_unit_test(test_anchors),
+      cmocka_unit_test(test_anchor_errors),
       cmocka_unit_test(test_payload_and_seat),
       cmocka_unit_test(test_extended_file),
       cmocka_unit_test(test_extended_errors),

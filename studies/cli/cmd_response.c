@@ -185,6 +185,9 @@ static int write_summary_json(FILE *out, const lhd_study *st, const lhd_ensemble
     lhd_json_number(&json, sc->hours);
     lhd_json_key(&json, "status");
     lhd_json_string(&json, ok ? "ok" : lhd_strerror_name(r->status[s]));
+    lhd_json_key(&json, "method");
+    lhd_json_string(&json, r->method_used[s] == LHD_RESPONSE_FREQUENCY ? "frequency"
+                                                                        : "covariance");
     lhd_json_key(&json, "awx_m_per_s2");
     lhd_json_number(&json, ok ? r->aw_m_s2[s][0] : NAN);
     lhd_json_key(&json, "awy_m_per_s2");

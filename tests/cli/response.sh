@@ -19,6 +19,16 @@ expect_grep "$WORK/out1/psd.csv" "scenario,freq_hz,ax_psd_m2_per_s4_per_hz"
 for key in '"a8_m_per_s2"' '"a8_vector_m_per_s2"' '"eu_2002_44_ec"' '"iso2631_caution_zone"' '"scenarios"'; do
   expect_grep "$WORK/out1/summary.json" "$key"
 done
+# each scenario says which path gave its numbers: a critically damped seat (a defective state
+# matrix) is handed from the covariance path to the frequency path
+python3 -c 'import math; print("name: critical\nbodies:\n  - {name: seat, mass: 100, cg: [0, 0, 1], dofs: [z]}\nconnections:\n  - {name: spring, a: seat, b: road, point: [0, 0, 0], kz: 1.0e5, cz: %.17g}\nseat: {body: seat, point: [0, 0, 1]}" % (2 * math.sqrt(1.0e5 * 100)))' > "$WORK/critical.yaml"
+printf 'name: critical\nvehicle: %s\nensemble:\n  scenarios:\n    - {name: s, load_case: empty, road: C, speed_kmh: 18, hours: 1}\n' "$WORK/critical.yaml" > "$WORK/critical-study.yaml"
+expect_status 0 -- "$LHDOPT" response "$WORK/critical-study.yaml" --format json
+python3 - "$WORK/out" <<'PY' && PASSES=$((PASSES + 1)) || { echo "FAIL: method used"; FAILS=$((FAILS + 1)); }
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["method"] == "covariance" and d["scenarios"][0]["method"] == "frequency", d["scenarios"][0]
+PY
 # A(8) in the summary equals the hand aggregation of the rows: 1.4 sqrt(sum awx^2 T / 8 h) etc.
 python3 - "$WORK/out1" <<'PY' && PASSES=$((PASSES + 1)) || { echo "FAIL: A(8) aggregation"; FAILS=$((FAILS + 1)); }
 import csv, json, math, sys

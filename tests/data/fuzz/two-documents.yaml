@@ -1,0 +1,3 @@
+name: t
+---
+name: u
