@@ -13,6 +13,10 @@
 
 #include <stdio.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct lhd_atomic_file lhd_atomic_file;
 
 /* Open a temporary file beside `path` for writing. On success *out owns a handle whose stream
@@ -46,5 +50,9 @@ const char *lhd_atomic_file_strerror(int status, int saved_errno);
 /* Create directory `path` and any missing parents (like mkdir -p). Errors: LHD_EIO (errno kept;
  * ENOTDIR when a component exists and is not a directory), LHD_ENOMEM. */
 int lhd_make_directory(const char *path);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

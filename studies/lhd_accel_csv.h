@@ -20,6 +20,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Allowed relative deviation of a time step from the first step. */
 #define LHD_ACCEL_CSV_STEP_TOLERANCE 0.01
 
@@ -68,5 +72,9 @@ size_t lhd_accel_csv_rows(const lhd_accel_csv *reader);
 
 /* Close and free; NULL is a no-op. */
 void lhd_accel_csv_close(lhd_accel_csv *reader);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif
