@@ -74,6 +74,9 @@ typedef struct {
   int fore_aft;                  /* the continuous search includes kx, cx */
   double kz_bounds[2], cz_bounds[2], kx_bounds[2], cx_bounds[2];
   double sigma, fraction_of_stroke; /* travel constraint: sigma x r.m.s. <= fraction x stroke */
+  lhd_opt_settings settings;     /* the continuous search: the study's `optimizer` section, else
+                                    the optimizer's defaults with 3 starts */
+  enum lhd_response_method method; /* evaluation path (`optimizer.method`, default covariance) */
 } lhd_retrofit_study;
 
 /* Parse the `retrofit` section of the study file `path`. Errors as above. */

@@ -2,6 +2,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "lhd_error.h"
@@ -524,7 +525,23 @@ int lhd_retrofit_file_load(const char *path, const lhd_study *st, lhd_retrofit_s
   snprintf(d.seat, sizeof d.seat, "seat");
   d.sigma = 3.0;
   d.fraction_of_stroke = 0.5;
+  lhd_opt_settings_default(&d.settings);
+  d.settings.starts = 3;
+  d.method = LHD_RESPONSE_COVARIANCE;
   int status = yaml_reader_open(&r, path, message, message_size, &root);
+  if (!status) status = yaml_child(&r, &root, "optimizer", false, &v);
+  if (!status && v.node) { /* the same settings the study's optimize run uses */
+    lhd_optimization *o = calloc(1, sizeof *o);
+    if (!o) status = LHD_ENOMEM;
+    if (o) {
+      o->settings = d.settings;
+      o->problem.method = d.method;
+      status = parse_optimizer(&r, &v, o);
+      d.settings = o->settings;
+      d.method = o->problem.method;
+      free(o);
+    }
+  }
   if (!status) status = yaml_child(&r, &root, "retrofit", true, &sec);
   if (!status) status = yaml_expect_mapping(&r, &sec, keys);
   if (!status) status = yaml_opt_string(&r, &sec, "seat", d.seat, sizeof d.seat);

@@ -61,7 +61,7 @@ static void make_problem(const lhd_vehicle *veh, const lhd_ensemble *ens,
   memset(p, 0, sizeof *p);
   p->vehicle = veh;
   p->ensemble = ens;
-  p->method = LHD_RESPONSE_COVARIANCE;
+  p->method = rs->method;
   p->threads = threads;
   static const char *const fields[4] = {"kz", "cz", "kx", "cx"};
   const double *bounds[4] = {rs->kz_bounds, rs->cz_bounds, rs->kx_bounds, rs->cx_bounds};
@@ -142,11 +142,8 @@ static int continuous_optimum(const lhd_study *st, const lhd_retrofit_study *rs,
   lhd_design_to_scaled(&p, lo, prob.lower);
   lhd_design_to_scaled(&p, hi, prob.upper);
   lhd_design_to_scaled(&p, start, prob.start);
-  lhd_opt_settings s;
-  lhd_opt_settings_default(&s);
-  s.starts = 3;
   lhd_opt_point best;
-  int status = lhd_opt_minimize(&prob, &s, 0, NAN, 0, &best);
+  int status = lhd_opt_minimize(&prob, &rs->settings, 0, NAN, 0, &best);
   if (status) return status;
   double x[4] = {0, 0, 0, 0};
   lhd_design_from_scaled(&p, best.u, x);

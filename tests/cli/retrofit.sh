@@ -32,6 +32,12 @@ for r in rows:
     h = 4.5 * (0.5 / float(r["a8_m_per_s2"])) ** 2
     assert abs(float(r["hours_to_action_h"]) / h - 1) < 1e-9, (r["hours_to_action_h"], h)
 PY
+# the continuous search takes the study's optimizer settings: one start of 4 evaluations stops
+# at NLopt's evaluation limit
+cp "$WORK/study.yaml" "$WORK/limited.yaml"
+printf 'optimizer: {algorithm: slsqp, starts: 1, max_evaluations: 4}\n' >> "$WORK/limited.yaml"
+expect_status 0 -- "$LHDOPT" retrofit "$WORK/limited.yaml" --out "$WORK/limited"
+expect_grep "$WORK/limited/retrofit.csv" "optimal (MAXEVAL_REACHED)"
 # errors
 sed 's/seat: seat/seat: chair/' "$WORK/study.yaml" > "$WORK/bad.yaml"
 expect_status 1 -- "$LHDOPT" retrofit "$WORK/bad.yaml" --out "$WORK/bad"
