@@ -185,6 +185,10 @@ static int write_summary_json(FILE *out, const lhd_study *st, const lhd_ensemble
     lhd_json_number(&json, sc->hours);
     lhd_json_key(&json, "status");
     lhd_json_string(&json, ok ? "ok" : lhd_strerror_name(r->status[s]));
+    if (!ok) {
+      lhd_json_key(&json, "reason");
+      lhd_json_string(&json, r->reason[s]);
+    }
     lhd_json_key(&json, "method");
     lhd_json_string(&json, r->method_used[s] == LHD_RESPONSE_FREQUENCY ? "frequency"
                                                                         : "covariance");
@@ -222,7 +226,7 @@ static void print_table(const lhd_study *st, const lhd_ensemble_result *r) {
       printf(" %9.4f %9.4f %9.4f %9.4f  ok\n", r->aw_m_s2[s][0], r->aw_m_s2[s][1],
              r->aw_m_s2[s][2], r->av_m_s2[s]);
     else
-      printf(" %9s %9s %9s %9s  %s\n", "-", "-", "-", "-", lhd_strerror(r->status[s]));
+      printf(" %9s %9s %9s %9s  %s\n", "-", "-", "-", "-", r->reason[s]);
   }
   printf("(weighted r.m.s. in m/s^2: x, y Wd, z Wk; av with k = 1.4, 1.4, 1)\n\n");
   if (!r->exposure_valid) {
@@ -443,8 +447,7 @@ int lhd_cmd_response(int argc, char **argv) {
   for (size_t s = 0; s < r.n_scenarios; s++)
     if (r.status[s]) {
       scenario_failed = 1;
-      cli_error("response: scenario %s: %s", st.ensemble.scenarios[s].name,
-                lhd_strerror(r.status[s]));
+      cli_error("response: scenario %s: %s", st.ensemble.scenarios[s].name, r.reason[s]);
     }
   body_table bt = {0, NULL, NULL};
   if (bodies) {

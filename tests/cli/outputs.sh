@@ -144,7 +144,7 @@ ensemble:
     - {name: a, load_case: empty, road: C, speed_kmh: 10, hours: 2}
 Y
 expect_status 1 -- "$LHDOPT" response "$WORK/singular-study.yaml" --out "$WORK/sing"
-expect_grep "$WORK/err" "lhdopt: response: scenario a: singular model"
+expect_grep "$WORK/err" "lhdopt: response: scenario a: load case empty: stiffness matrix is singular"
 expect_grep "$WORK/err" "lhdopt: response: nothing written to $WORK/sing"
 expect_no_file "$WORK/sing"
 expect_status 1 -- "$LHDOPT" response "$WORK/singular-study.yaml" --out "$WORK/sing" --bodies

@@ -29,6 +29,12 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 assert d["method"] == "covariance" and d["scenarios"][0]["method"] == "frequency", d["scenarios"][0]
 PY
+# a failed scenario says why: the model's own message reaches the table, the summary and stderr
+printf 'name: free\nbodies:\n  - {name: box, mass: 10, cg: [0, 0, 1], dofs: [x, z]}\nconnections:\n  - {name: s, a: box, b: road, point: [0, 0, 0], kz: 1e4}\nseat: {body: box, point: [0, 0, 1]}\n' > "$WORK/free.yaml"
+printf 'name: free-study\nvehicle: %s\nensemble:\n  scenarios:\n    - {name: s, load_case: empty, road: C, speed_kmh: 10, hours: 1}\n' "$WORK/free.yaml" > "$WORK/free-study.yaml"
+expect_status 1 -- "$LHDOPT" response "$WORK/free-study.yaml"
+expect_grep "$WORK/out" "load case empty: stiffness matrix is singular: nothing restrains motion along box.x"
+expect_grep "$WORK/err" "lhdopt: response: scenario s: load case empty: stiffness matrix is singular"
 # A(8) in the summary equals the hand aggregation of the rows: 1.4 sqrt(sum awx^2 T / 8 h) etc.
 python3 - "$WORK/out1" <<'PY' && PASSES=$((PASSES + 1)) || { echo "FAIL: A(8) aggregation"; FAILS=$((FAILS + 1)); }
 import csv, json, math, sys
