@@ -59,7 +59,8 @@ int lhd_ensemble_evaluate(const lhd_vehicle *vehicle, const lhd_ensemble *ensemb
     if (!used) continue;
     model_status[l] = lhd_model_assemble(vehicle, l, &models[l], model_why[l],
                                          sizeof model_why[l]);
-    if (!model_status[l]) model_status[l] = lhd_response_outputs(vehicle, &models[l], &outs[l], &n_outs[l]);
+    if (!model_status[l])
+      model_status[l] = lhd_response_outputs(vehicle, &models[l], &outs[l], &n_outs[l]);
     if (!model_status[l] && !r.outputs) {
       r.n_outputs = n_outs[l];
       r.outputs = malloc((r.n_outputs ? r.n_outputs : 1) * sizeof *r.outputs);

@@ -88,10 +88,11 @@ typedef struct {
   size_t load_case;          /* index into the vehicle's load cases */
 } lhd_model;
 
-/* Assemble the model of `vehicle` in load case `load_case` and solve the static equilibrium.
- * On failure a one-line reason is written to why (if not NULL) and *out is untouched.
- * Errors: LHD_EINVAL (bad index or vehicle, more than LHD_MODEL_ROAD_CONTACTS_MAX contacts), LHD_ENOMEM, LHD_ENOTPD (mass matrix not positive
- * definite), LHD_ESINGULAR (a DOF combination has no stiffness: why names the DOF), LHD_ELAPACK. */
+/* Assemble the model of `vehicle` in load case `load_case` and solve the static equilibrium. On
+ * failure a one-line reason is written to why (if not NULL) and *out is untouched. Errors:
+ * LHD_EINVAL (bad index or vehicle, more than LHD_MODEL_ROAD_CONTACTS_MAX contacts), LHD_ENOMEM,
+ * LHD_ENOTPD (mass matrix not positive definite), LHD_ESINGULAR (a DOF combination has no
+ * stiffness: why names the DOF), LHD_ELAPACK. */
 int lhd_model_assemble(const lhd_vehicle *vehicle, size_t load_case, lhd_model *out, char *why,
                        size_t why_size);
 

@@ -1,7 +1,7 @@
 /* lhd_simulate.h - time-domain simulation of a vehicle model with SUNDIALS CVODE (the third
- * evaluation path, docs/simulation.md): road input at the contacts, bucket loading impacts, seat end-stops,
- * tyre lift-off and smoothed friction; fixed-rate output through the ISO 2631-1 digital
- * weightings and metrics.
+ * evaluation path, docs/simulation.md): road input at the contacts, bucket loading impacts,
+ * seat end-stops, tyre lift-off and smoothed friction; fixed-rate output through the ISO 2631-1
+ * digital weightings and metrics.
  *
  * Equations (about the static equilibrium of the load case, as lhd_model.h):
  *   M q'' + C q' + K q + sum_m d_m^T k_m s_m = Bk u(t) + Bc u'(t) + Bf f(t) + F_bucket(t)

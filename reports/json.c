@@ -129,6 +129,26 @@ void lhd_json_null(lhd_json *json) {
   fputs("null", json->out);
 }
 
+void lhd_json_member_string(lhd_json *json, const char *key, const char *value) {
+  lhd_json_key(json, key);
+  lhd_json_string(json, value);
+}
+
+void lhd_json_member_number(lhd_json *json, const char *key, double value) {
+  lhd_json_key(json, key);
+  lhd_json_number(json, value);
+}
+
+void lhd_json_member_integer(lhd_json *json, const char *key, long long value) {
+  lhd_json_key(json, key);
+  lhd_json_integer(json, value);
+}
+
+void lhd_json_member_bool(lhd_json *json, const char *key, bool value) {
+  lhd_json_key(json, key);
+  lhd_json_bool(json, value);
+}
+
 int lhd_json_finish(lhd_json *json) {
   if (json->depth != 0) json->misuse = true;
   fputc('\n', json->out);

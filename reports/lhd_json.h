@@ -38,6 +38,11 @@ void lhd_json_number(lhd_json *json, double value);
 void lhd_json_integer(lhd_json *json, long long value);
 void lhd_json_bool(lhd_json *json, bool value);
 void lhd_json_null(lhd_json *json);
+/* A key and its value inside an object, in one call. */
+void lhd_json_member_string(lhd_json *json, const char *key, const char *value);
+void lhd_json_member_number(lhd_json *json, const char *key, double value);
+void lhd_json_member_integer(lhd_json *json, const char *key, long long value);
+void lhd_json_member_bool(lhd_json *json, const char *key, bool value);
 /* Writes the final newline. Returns 0, or LHD_EINVAL after misuse, LHD_EIO on a stream error. */
 int lhd_json_finish(lhd_json *json);
 

@@ -161,89 +161,77 @@ static void csv_header(const run *r, FILE *out) {
   fputc('\n', out);
 }
 
-static void json_kv(lhd_json *j, const char *key, double v) {
-  lhd_json_key(j, key);
-  lhd_json_number(j, v);
-}
-static void json_ks(lhd_json *j, const char *key, const char *v) {
-  lhd_json_key(j, key);
-  lhd_json_string(j, v);
-}
-static void json_ki(lhd_json *j, const char *key, long long v) {
-  lhd_json_key(j, key);
-  lhd_json_integer(j, v);
-}
-
 static int write_metrics(const run *r, FILE *out) {
   const lhd_vehicle *veh = &r->study.vehicle;
   const lhd_simulate_result *res = &r->res;
   lhd_json j;
   lhd_json_init(&j, out);
   lhd_json_object_begin(&j);
-  json_ks(&j, "study", r->study.name);
-  json_ks(&j, "vehicle", veh->name);
-  json_ks(&j, "scenario", r->sc->name);
-  json_ks(&j, "load_case", veh->load_cases[r->sc->load_case].name);
-  json_ks(&j, "road", r->sc->road.label);
-  json_kv(&j, "gd_n0_m3", r->sc->road.gd_n0_m3);
-  json_kv(&j, "speed_kmh", r->sc->speed_m_s * 3.6);
-  json_kv(&j, "exposure_hours", r->sc->hours);
-  json_kv(&j, "duration_s", res->duration_s);
-  json_kv(&j, "rate_hz", res->rate_hz);
-  json_ki(&j, "samples", (long long)res->samples);
-  json_ki(&j, "seed", (long long)r->seed);
-  json_kv(&j, "warmup_s", r->cfg.warmup_s);
+  lhd_json_member_string(&j, "study", r->study.name);
+  lhd_json_member_string(&j, "vehicle", veh->name);
+  lhd_json_member_string(&j, "scenario", r->sc->name);
+  lhd_json_member_string(&j, "load_case", veh->load_cases[r->sc->load_case].name);
+  lhd_json_member_string(&j, "road", r->sc->road.label);
+  lhd_json_member_number(&j, "gd_n0_m3", r->sc->road.gd_n0_m3);
+  lhd_json_member_number(&j, "speed_kmh", r->sc->speed_m_s * 3.6);
+  lhd_json_member_number(&j, "exposure_hours", r->sc->hours);
+  lhd_json_member_number(&j, "duration_s", res->duration_s);
+  lhd_json_member_number(&j, "rate_hz", res->rate_hz);
+  lhd_json_member_integer(&j, "samples", (long long)res->samples);
+  lhd_json_member_integer(&j, "seed", (long long)r->seed);
+  lhd_json_member_number(&j, "warmup_s", r->cfg.warmup_s);
   lhd_json_key(&j, "units");
   lhd_json_object_begin(&j);
-  json_ks(&j, "acceleration", "m/s^2");
-  json_ks(&j, "vdv", "m/s^1.75");
-  json_ks(&j, "time", "s");
-  json_ks(&j, "gravity", "excluded");
+  lhd_json_member_string(&j, "acceleration", "m/s^2");
+  lhd_json_member_string(&j, "vdv", "m/s^1.75");
+  lhd_json_member_string(&j, "time", "s");
+  lhd_json_member_string(&j, "gravity", "excluded");
   lhd_json_object_end(&j);
   lhd_wbv_json_axes(&j, res->axis, lhd_wbv_health_weighting, lhd_wbv_health_k, r->exposure.a8_axis_m_s2,
                     r->exposure.vdv_axis_m_s175);
   double aw[LHD_WBV_AXES];
   for (int a = 0; a < LHD_WBV_AXES; a++) aw[a] = res->axis[a].weighted_rms_m_s2;
-  json_kv(&j, "vector_sum", lhd_wbv_vector_sum(aw, lhd_wbv_health_k));
-  json_kv(&j, "a8", r->exposure.a8_m_s2);
-  json_ks(&j, "a8_axis", axis_names[r->exposure.a8_axis]);
-  json_kv(&j, "vdv8", r->exposure.vdv_m_s175);
-  json_ks(&j, "vdv8_axis", axis_names[r->exposure.vdv_axis]);
-  json_ki(&j, "end_stop_impacts", (long long)res->end_stop_impacts);
-  json_kv(&j, "min_tyre_load_N", res->min_tyre_load_N);
+  lhd_json_member_number(&j, "vector_sum", lhd_wbv_vector_sum(aw, lhd_wbv_health_k));
+  lhd_json_member_number(&j, "a8", r->exposure.a8_m_s2);
+  lhd_json_member_string(&j, "a8_axis", axis_names[r->exposure.a8_axis]);
+  lhd_json_member_number(&j, "vdv8", r->exposure.vdv_m_s175);
+  lhd_json_member_string(&j, "vdv8_axis", axis_names[r->exposure.vdv_axis]);
+  lhd_json_member_integer(&j, "end_stop_impacts", (long long)res->end_stop_impacts);
+  lhd_json_member_number(&j, "min_tyre_load_N", res->min_tyre_load_N);
   lhd_json_key(&j, "end_stops");
   lhd_json_array_begin(&j);
   for (size_t e = 0; e < r->cfg.n_end_stops; e++) {
     const lhd_simulate_end_stop *st = &r->cfg.end_stops[e];
     lhd_json_object_begin(&j);
-    json_ks(&j, "connection", veh->connections[st->connection].name);
-    json_ks(&j, "axis", lhd_dof_name(st->axis));
-    json_kv(&j, "compression_m", st->compression_m);
-    json_kv(&j, "extension_m", st->extension_m);
-    json_kv(&j, "stiffness_N_per_m", st->stiffness_N_per_m);
-    json_kv(&j, "damping_N_s_per_m", st->damping_N_s_per_m);
-    json_ki(&j, "impacts", (long long)r->stop_impacts[e]);
+    lhd_json_member_string(&j, "connection", veh->connections[st->connection].name);
+    lhd_json_member_string(&j, "axis", lhd_dof_name(st->axis));
+    lhd_json_member_number(&j, "compression_m", st->compression_m);
+    lhd_json_member_number(&j, "extension_m", st->extension_m);
+    lhd_json_member_number(&j, "stiffness_N_per_m", st->stiffness_N_per_m);
+    lhd_json_member_number(&j, "damping_N_s_per_m", st->damping_N_s_per_m);
+    lhd_json_member_integer(&j, "impacts", (long long)r->stop_impacts[e]);
     lhd_json_object_end(&j);
   }
   lhd_json_array_end(&j);
-  json_kv(&j, "max_stop_force_N", res->max_stop_force_N);
-  json_kv(&j, "max_end_stop_travel_m", res->max_travel_m);
+  lhd_json_member_number(&j, "max_stop_force_N", res->max_stop_force_N);
+  lhd_json_member_number(&j, "max_end_stop_travel_m", res->max_travel_m);
   lhd_json_key(&j, "tyres");
   lhd_json_object_begin(&j);
   lhd_json_key(&j, "lift_off_modelled");
   lhd_json_bool(&j, r->cfg.tyre_lift_off);
-  json_kv(&j, "min_load_N", res->min_tyre_load_N);
+  lhd_json_member_number(&j, "min_load_N", res->min_tyre_load_N);
   lhd_json_key(&j, "min_load_contact");
   if (res->min_tyre_contact >= 0)
     lhd_json_string(&j, veh->connections[r->model.contact_connection[res->min_tyre_contact]].name);
   else lhd_json_null(&j);
-  json_kv(&j, "min_load_time_s", res->min_tyre_load_time_s);
-  json_ki(&j, "lift_offs", (long long)res->lift_offs);
+  lhd_json_member_number(&j, "min_load_time_s", res->min_tyre_load_time_s);
+  lhd_json_member_integer(&j, "lift_offs", (long long)res->lift_offs);
   lhd_json_key(&j, "static_load_N");
   lhd_json_object_begin(&j);
   for (size_t p = 0; p < r->model.n_contacts; p++) {
     int c = r->model.contact_connection[p];
-    json_kv(&j, veh->connections[c].name, r->model.static_force[(size_t)c * 6 + LHD_DOF_Z]);
+    lhd_json_member_number(&j, veh->connections[c].name,
+                           r->model.static_force[(size_t)c * 6 + LHD_DOF_Z]);
   }
   lhd_json_object_end(&j);
   lhd_json_object_end(&j);
@@ -252,44 +240,46 @@ static int write_metrics(const run *r, FILE *out) {
     double J = NAN, peak = NAN;
     lhd_simulate_bucket_pulse(&r->bucket, veh->gravity_m_per_s2, &J, &peak);
     lhd_json_object_begin(&j);
-    json_ks(&j, "body", veh->bodies[r->bucket.body].name);
+    lhd_json_member_string(&j, "body", veh->bodies[r->bucket.body].name);
     lhd_json_key(&j, "point_m");
     lhd_json_array_begin(&j);
     for (int a = 0; a < 3; a++) lhd_json_number(&j, r->bucket.point_m[a]);
     lhd_json_array_end(&j);
-    json_ki(&j, "passes", (long long)r->bucket.passes);
-    json_kv(&j, "mass_per_pass_kg", r->bucket.mass_kg);
-    json_kv(&j, "drop_height_m", r->bucket.drop_height_m);
-    json_kv(&j, "contact_time_s", r->bucket.contact_time_s);
-    json_kv(&j, "first_s", r->bucket.first_s);
-    json_kv(&j, "interval_s", r->bucket.interval_s);
+    lhd_json_member_integer(&j, "passes", (long long)r->bucket.passes);
+    lhd_json_member_number(&j, "mass_per_pass_kg", r->bucket.mass_kg);
+    lhd_json_member_number(&j, "drop_height_m", r->bucket.drop_height_m);
+    lhd_json_member_number(&j, "contact_time_s", r->bucket.contact_time_s);
+    lhd_json_member_number(&j, "first_s", r->bucket.first_s);
+    lhd_json_member_number(&j, "interval_s", r->bucket.interval_s);
     lhd_json_key(&j, "add_weight");
     lhd_json_bool(&j, r->bucket.add_weight);
-    json_kv(&j, "impulse_N_s", J);
-    json_kv(&j, "peak_force_N", peak);
+    lhd_json_member_number(&j, "impulse_N_s", J);
+    lhd_json_member_number(&j, "peak_force_N", peak);
     lhd_json_object_end(&j);
   } else {
     lhd_json_null(&j);
   }
   lhd_json_key(&j, "road_profile");
   lhd_json_object_begin(&j);
-  json_ks(&j, "amplitudes", r->spec.road_amplitudes == LHD_PROFILE_GAUSSIAN ? "gaussian" : "fixed");
-  json_kv(&j, "n_min_cycles_per_m", r->pinfo.n_min_cycles_per_m);
-  json_kv(&j, "n_max_cycles_per_m", r->pinfo.n_max_cycles_per_m);
-  json_kv(&j, "f_max_hz", r->pinfo.f_max_hz);
-  json_ki(&j, "points", (long long)r->pinfo.points);
-  json_kv(&j, "dx_m", r->pinfo.dx_m);
+  lhd_json_member_string(&j, "amplitudes",
+                         r->spec.road_amplitudes == LHD_PROFILE_GAUSSIAN ? "gaussian" : "fixed");
+  lhd_json_member_number(&j, "n_min_cycles_per_m", r->pinfo.n_min_cycles_per_m);
+  lhd_json_member_number(&j, "n_max_cycles_per_m", r->pinfo.n_max_cycles_per_m);
+  lhd_json_member_number(&j, "f_max_hz", r->pinfo.f_max_hz);
+  lhd_json_member_integer(&j, "points", (long long)r->pinfo.points);
+  lhd_json_member_number(&j, "dx_m", r->pinfo.dx_m);
   lhd_json_object_end(&j);
   lhd_json_key(&j, "integrator");
   lhd_json_object_begin(&j);
-  json_ks(&j, "method", "CVODE BDF, Newton, dense direct linear solver, analytic Jacobian");
-  json_kv(&j, "rtol", r->cfg.rtol > 0 ? r->cfg.rtol : LHD_SIMULATE_RTOL_DEFAULT);
-  json_kv(&j, "atol", r->cfg.atol > 0 ? r->cfg.atol : LHD_SIMULATE_ATOL_DEFAULT);
-  json_kv(&j, "max_step_s", r->cfg.max_step_s);
-  json_ki(&j, "steps", res->steps);
-  json_ki(&j, "rhs_evals", res->rhs_evals);
-  json_ki(&j, "jac_evals", res->jac_evals);
-  json_ki(&j, "events", res->events);
+  lhd_json_member_string(&j, "method",
+                         "CVODE BDF, Newton, dense direct linear solver, analytic Jacobian");
+  lhd_json_member_number(&j, "rtol", r->cfg.rtol > 0 ? r->cfg.rtol : LHD_SIMULATE_RTOL_DEFAULT);
+  lhd_json_member_number(&j, "atol", r->cfg.atol > 0 ? r->cfg.atol : LHD_SIMULATE_ATOL_DEFAULT);
+  lhd_json_member_number(&j, "max_step_s", r->cfg.max_step_s);
+  lhd_json_member_integer(&j, "steps", res->steps);
+  lhd_json_member_integer(&j, "rhs_evals", res->rhs_evals);
+  lhd_json_member_integer(&j, "jac_evals", res->jac_evals);
+  lhd_json_member_integer(&j, "events", res->events);
   lhd_json_object_end(&j);
   lhd_json_object_end(&j);
   return lhd_json_finish(&j);

@@ -280,39 +280,24 @@ static void print_table(const options *o, const evaluation *ev) {
   printf("\n");
 }
 
-static void json_kv(lhd_json *j, const char *key, double value) {
-  lhd_json_key(j, key);
-  lhd_json_number(j, value);
-}
-
-static void json_kb(lhd_json *j, const char *key, bool value) {
-  lhd_json_key(j, key);
-  lhd_json_bool(j, value);
-}
-
-static void json_ks(lhd_json *j, const char *key, const char *value) {
-  lhd_json_key(j, key);
-  lhd_json_string(j, value);
-}
-
 static int print_json(const options *o, const evaluation *ev) {
   lhd_json j;
   lhd_json_init(&j, stdout);
   lhd_json_object_begin(&j);
   lhd_json_key(&j, "input");
   lhd_json_object_begin(&j);
-  json_ks(&j, "file", o->path);
+  lhd_json_member_string(&j, "file", o->path);
   lhd_json_key(&j, "samples");
   lhd_json_integer(&j, (long long)ev->samples);
-  json_kv(&j, "rate_hz", ev->rate_hz);
-  json_kv(&j, "duration_s", ev->measured_s);
+  lhd_json_member_number(&j, "rate_hz", ev->rate_hz);
+  lhd_json_member_number(&j, "duration_s", ev->measured_s);
   lhd_json_object_end(&j);
-  json_kv(&j, "exposure_hours", ev->exposure_h);
+  lhd_json_member_number(&j, "exposure_hours", ev->exposure_h);
   lhd_json_key(&j, "units");
   lhd_json_object_begin(&j);
-  json_ks(&j, "acceleration", "m/s^2");
-  json_ks(&j, "vdv", "m/s^1.75");
-  json_ks(&j, "time", "s");
+  lhd_json_member_string(&j, "acceleration", "m/s^2");
+  lhd_json_member_string(&j, "vdv", "m/s^1.75");
+  lhd_json_member_string(&j, "time", "s");
   lhd_json_object_end(&j);
   lhd_json_key(&j, "axes");
   lhd_json_object_begin(&j);
@@ -320,59 +305,60 @@ static int print_json(const options *o, const evaluation *ev) {
     const lhd_wbv_axis_metrics *m = &ev->axis[a];
     lhd_json_key(&j, axis_names[a]);
     lhd_json_object_begin(&j);
-    json_ks(&j, "weighting", lhd_weighting_name((enum lhd_weighting)lhd_wbv_health_weighting[a]));
-    json_kv(&j, "k", lhd_wbv_health_k[a]);
-    json_kv(&j, "mean", m->mean_m_s2);
-    json_kv(&j, "rms", m->rms_m_s2);
-    json_kv(&j, "weighted_rms", m->weighted_rms_m_s2);
-    json_kv(&j, "peak", m->peak_m_s2);
-    json_kv(&j, "crest_factor", m->crest_factor);
-    json_kv(&j, "vdv", m->vdv_m_s175);
-    json_kv(&j, "mtvv", m->mtvv_m_s2);
-    json_kv(&j, "mtvv_ratio", m->mtvv_ratio);
-    json_kv(&j, "vdv_ratio", m->vdv_ratio);
-    json_kb(&j, "basic_method_adequate", m->basic_method_adequate);
-    json_kv(&j, "a8", ev->exposure.a8_axis_m_s2[a]);
-    json_kv(&j, "vdv8", ev->exposure.vdv_axis_m_s175[a]);
+    lhd_json_member_string(&j, "weighting",
+                           lhd_weighting_name((enum lhd_weighting)lhd_wbv_health_weighting[a]));
+    lhd_json_member_number(&j, "k", lhd_wbv_health_k[a]);
+    lhd_json_member_number(&j, "mean", m->mean_m_s2);
+    lhd_json_member_number(&j, "rms", m->rms_m_s2);
+    lhd_json_member_number(&j, "weighted_rms", m->weighted_rms_m_s2);
+    lhd_json_member_number(&j, "peak", m->peak_m_s2);
+    lhd_json_member_number(&j, "crest_factor", m->crest_factor);
+    lhd_json_member_number(&j, "vdv", m->vdv_m_s175);
+    lhd_json_member_number(&j, "mtvv", m->mtvv_m_s2);
+    lhd_json_member_number(&j, "mtvv_ratio", m->mtvv_ratio);
+    lhd_json_member_number(&j, "vdv_ratio", m->vdv_ratio);
+    lhd_json_member_bool(&j, "basic_method_adequate", m->basic_method_adequate);
+    lhd_json_member_number(&j, "a8", ev->exposure.a8_axis_m_s2[a]);
+    lhd_json_member_number(&j, "vdv8", ev->exposure.vdv_axis_m_s175[a]);
     lhd_json_object_end(&j);
   }
   lhd_json_object_end(&j);
-  json_kv(&j, "vector_sum", ev->vector_health);
-  json_kv(&j, "vector_sum_comfort", ev->vector_comfort);
-  json_kv(&j, "a8", ev->exposure.a8_m_s2);
-  json_ks(&j, "a8_axis", axis_names[ev->exposure.a8_axis]);
-  json_kv(&j, "a8_vector", ev->exposure.a8_vector_m_s2);
-  json_kv(&j, "vdv8", ev->exposure.vdv_m_s175);
-  json_ks(&j, "vdv8_axis", axis_names[ev->exposure.vdv_axis]);
+  lhd_json_member_number(&j, "vector_sum", ev->vector_health);
+  lhd_json_member_number(&j, "vector_sum_comfort", ev->vector_comfort);
+  lhd_json_member_number(&j, "a8", ev->exposure.a8_m_s2);
+  lhd_json_member_string(&j, "a8_axis", axis_names[ev->exposure.a8_axis]);
+  lhd_json_member_number(&j, "a8_vector", ev->exposure.a8_vector_m_s2);
+  lhd_json_member_number(&j, "vdv8", ev->exposure.vdv_m_s175);
+  lhd_json_member_string(&j, "vdv8_axis", axis_names[ev->exposure.vdv_axis]);
   const lhd_wbv_eu_verdict *v = &ev->eu;
   lhd_json_key(&j, "eu_2002_44_ec");
   lhd_json_object_begin(&j);
-  json_kv(&j, "a8_action_value", v->values.a8_action_m_s2);
-  json_kv(&j, "a8_limit_value", v->values.a8_limit_m_s2);
-  json_kv(&j, "vdv_action_value", v->values.vdv_action_m_s175);
-  json_kv(&j, "vdv_limit_value", v->values.vdv_limit_m_s175);
-  json_kb(&j, "a8_action_exceeded", v->a8_action_exceeded);
-  json_kb(&j, "a8_limit_exceeded", v->a8_limit_exceeded);
-  json_kb(&j, "vdv_action_exceeded", v->vdv_action_exceeded);
-  json_kb(&j, "vdv_limit_exceeded", v->vdv_limit_exceeded);
-  json_kv(&j, "hours_to_a8_action", v->hours_to_a8_action);
-  json_kv(&j, "hours_to_a8_limit", v->hours_to_a8_limit);
-  json_kv(&j, "hours_to_vdv_action", v->hours_to_vdv_action);
-  json_kv(&j, "hours_to_vdv_limit", v->hours_to_vdv_limit);
+  lhd_json_member_number(&j, "a8_action_value", v->values.a8_action_m_s2);
+  lhd_json_member_number(&j, "a8_limit_value", v->values.a8_limit_m_s2);
+  lhd_json_member_number(&j, "vdv_action_value", v->values.vdv_action_m_s175);
+  lhd_json_member_number(&j, "vdv_limit_value", v->values.vdv_limit_m_s175);
+  lhd_json_member_bool(&j, "a8_action_exceeded", v->a8_action_exceeded);
+  lhd_json_member_bool(&j, "a8_limit_exceeded", v->a8_limit_exceeded);
+  lhd_json_member_bool(&j, "vdv_action_exceeded", v->vdv_action_exceeded);
+  lhd_json_member_bool(&j, "vdv_limit_exceeded", v->vdv_limit_exceeded);
+  lhd_json_member_number(&j, "hours_to_a8_action", v->hours_to_a8_action);
+  lhd_json_member_number(&j, "hours_to_a8_limit", v->hours_to_a8_limit);
+  lhd_json_member_number(&j, "hours_to_vdv_action", v->hours_to_vdv_action);
+  lhd_json_member_number(&j, "hours_to_vdv_limit", v->hours_to_vdv_limit);
   lhd_json_object_end(&j);
   const lhd_wbv_caution_verdict *c = &ev->caution;
   lhd_json_key(&j, "iso_2631_1_caution_zone");
   lhd_json_object_begin(&j);
-  json_kv(&j, "a8_lower", c->bounds.a8_lower_m_s2);
-  json_kv(&j, "a8_upper", c->bounds.a8_upper_m_s2);
-  json_ks(&j, "a8_zone", lhd_wbv_zone_name(c->a8_zone));
-  json_kv(&j, "vdv_lower", c->bounds.vdv_lower_m_s175);
-  json_kv(&j, "vdv_upper", c->bounds.vdv_upper_m_s175);
-  json_ks(&j, "vdv_zone", lhd_wbv_zone_name(c->vdv_zone));
+  lhd_json_member_number(&j, "a8_lower", c->bounds.a8_lower_m_s2);
+  lhd_json_member_number(&j, "a8_upper", c->bounds.a8_upper_m_s2);
+  lhd_json_member_string(&j, "a8_zone", lhd_wbv_zone_name(c->a8_zone));
+  lhd_json_member_number(&j, "vdv_lower", c->bounds.vdv_lower_m_s175);
+  lhd_json_member_number(&j, "vdv_upper", c->bounds.vdv_upper_m_s175);
+  lhd_json_member_string(&j, "vdv_zone", lhd_wbv_zone_name(c->vdv_zone));
   lhd_json_object_end(&j);
   lhd_json_key(&j, "comfort");
   lhd_json_object_begin(&j);
-  json_kv(&j, "vector_sum", ev->vector_comfort);
+  lhd_json_member_number(&j, "vector_sum", ev->vector_comfort);
   lhd_json_key(&j, "classes");
   lhd_json_array_begin(&j);
   for (size_t i = 0; i < ev->n_comfort; i++) lhd_json_string(&j, ev->comfort[i]);
