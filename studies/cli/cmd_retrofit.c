@@ -111,7 +111,15 @@ static void evaluate_option(const lhd_study *st, const lhd_retrofit_study *rs, i
   lhd_vehicle_free(&veh);
 }
 
-/* The continuous optimum of kz, cz for minimum A(8) under the travel limit. */
+/* The continuous optimum of kz, cz (and kx, cx) for minimum A(8) under the travel limit. When
+ * A(8) is set by a horizontal axis the vertical spring and damper barely move it, and the search
+ * leaves them anywhere - on a bound, or at a damping ratio no seat has (1.7 on the bundled
+ * example). So the current seat's vertical spring and damper are kept when, with the optimum's
+ * other values, they meet the travel limit and give an A(8) within A8_TIE of the optimum's:
+ * a retrofit changes only what helps. 1 % of A(8) is far below what the model can tell apart
+ * (its leave-one-out errors on measured LHDs are 10-30 %, docs/validation-eger.md). */
+#define A8_TIE 1e-2
+
 typedef struct {
   lhd_design_problem *p;
   double a8_base;
@@ -147,7 +155,22 @@ static int continuous_optimum(const lhd_study *st, const lhd_retrofit_study *rs,
   if (status) return status;
   double x[4] = {0, 0, 0, 0};
   lhd_design_from_scaled(&p, best.u, x);
-  snprintf(o->name, sizeof o->name, "optimal (%s)", lhd_opt_code_name(best.nlopt_code));
+  int vertical_kept = 0;
+  if (best.feasible && base->kz >= lo[0] && base->kz <= hi[0] && base->cz >= lo[1] &&
+      base->cz <= hi[1]) {
+    double keep[4], u[LHD_OPT_MAX_VARIABLES], f[2], g[1];
+    memcpy(keep, x, sizeof keep);
+    keep[0] = base->kz;
+    keep[1] = base->cz;
+    lhd_design_to_scaled(&p, keep, u);
+    if (!search_eval(&sc, u, f, g) && g[0] <= rs->settings.feasibility_tol &&
+        f[0] <= best.f[0] * (1.0 + A8_TIE)) {
+      memcpy(x, keep, sizeof x);
+      vertical_kept = 1;
+    }
+  }
+  snprintf(o->name, sizeof o->name, "optimal (%s)%s", lhd_opt_code_name(best.nlopt_code),
+           vertical_kept ? ", vertical kept" : "");
   o->kz = x[0];
   o->cz = x[1];
   o->kx = x[2];
@@ -279,16 +302,16 @@ int lhd_cmd_retrofit(int argc, char **argv) {
     if (!opts[i].status && opts[i].feasible && (best == n || opts[i].a8 < opts[best].a8)) best = i;
   printf("study %s, vehicle %s: seat retrofit (travel %g sigma within %g of the stroke)\n\n",
          st.name, st.vehicle.name, rs.sigma, rs.fraction_of_stroke);
-  printf("%-28s %9s %8s %9s %8s %8s %8s %7s %8s %9s %8s\n", "option", "kz_N/m", "cz_Ns/m",
+  printf("%-40s %9s %8s %9s %8s %8s %8s %7s %8s %9s %8s\n", "option", "kz_N/m", "cz_Ns/m",
          "kx_N/m", "cx_Ns/m", "stroke_m", "A(8)", "change", "VDV(8)", "travel_m", "feasible");
   for (size_t i = 0; i < n; i++) {
     const option *o = &opts[i];
     if (o->status) {
-      printf("%-28.28s %9.0f %8.0f %9.0f %8.0f %8.3f  %s\n", o->name, o->kz, o->cz, o->kx, o->cx,
+      printf("%-40.40s %9.0f %8.0f %9.0f %8.0f %8.3f  %s\n", o->name, o->kz, o->cz, o->kx, o->cx,
              o->stroke, lhd_strerror(o->status));
       continue;
     }
-    printf("%-28.28s %9.0f %8.0f %9.0f %8.0f %8.3f %8.3f %6.1f%% %8.2f %9.4f %8s\n", o->name,
+    printf("%-40.40s %9.0f %8.0f %9.0f %8.0f %8.3f %8.3f %6.1f%% %8.2f %9.4f %8s\n", o->name,
            o->kz, o->cz, o->kx, o->cx, o->stroke, o->a8, 100.0 * (o->a8 / base->a8 - 1.0),
            o->vdv8, o->travel, o->feasible ? "yes" : "no");
   }
