@@ -148,11 +148,26 @@ static double axis_weighting_power(const axis_weighting *aw, double f) {
  * half-power bandwidth within 10 bandwidths of every mode, and to 1/(16 tau) below 50 Hz where a
  * wheelbase delay tau makes the integrand ripple. All steps divide by `refine`. Returns the count;
  * *grid is allocated. */
-static int build_grid(const lhd_vehicle *veh, const lhd_model *model, double speed_m_s,
-                      double max_delay_s, double refine, double **grid, size_t *count) {
+static int build_grid(const lhd_vehicle *veh, const lhd_model *model,
+                      const response_transfer *te, double speed_m_s, double max_delay_s,
+                      double refine, double **grid, size_t *count) {
+  /* the damped poles: the modal transfer's own (the same eigenvalues), else the modes' */
   lhd_modes modes;
-  int status = lhd_modes_compute_at(model, speed_m_s, &modes, NULL, 0);
-  if (status) return status;
+  memset(&modes, 0, sizeof modes);
+  const double *pole_re = te->sigma, *pole_im = te->wd;
+  size_t n_poles = te->n_blocks;
+  if (!te->modal) {
+    int status = lhd_modes_compute_at(model, speed_m_s, &modes, NULL, 0);
+    if (status) return status;
+    pole_re = modes.pole_re;
+    pole_im = modes.pole_im;
+    n_poles = modes.n_poles;
+  } else { /* the stability test lhd_modes_compute would make */
+    double scale = 0.0;
+    for (size_t j = 0; j < n_poles; j++) scale = fmax(scale, hypot(pole_re[j], pole_im[j]));
+    for (size_t j = 0; j < n_poles; j++)
+      if (pole_re[j] > 1e-9 * scale) return LHD_EUNSTABLE;
+  }
   double r = log(10.0) / 200.0 / refine;
   size_t cap = 4096, n = 0;
   double *g = malloc(cap * sizeof *g);
@@ -177,10 +192,10 @@ static int build_grid(const lhd_vehicle *veh, const lhd_model *model, double spe
     double df = r * f;
     if (max_delay_s > 0.0 && f < FREQ_DELAY_RESOLVED_HZ)
       df = fmin(df, 1.0 / (16.0 * max_delay_s * refine));
-    for (size_t j = 0; j < modes.n_poles; j++) {
-      if (modes.pole_im[j] == 0.0) continue;
-      double mag = hypot(modes.pole_re[j], modes.pole_im[j]);
-      double fj = mag / (2.0 * LHD_PI), bw = fmax(-modes.pole_re[j] / mag, 1e-4) * fj;
+    for (size_t j = 0; j < n_poles; j++) {
+      if (pole_im[j] == 0.0) continue;
+      double mag = hypot(pole_re[j], pole_im[j]);
+      double fj = mag / (2.0 * LHD_PI), bw = fmax(-pole_re[j] / mag, 1e-4) * fj;
       if (fabs(f - fj) < 10.0 * bw) df = fmin(df, bw / (5.0 * refine));
     }
     for (size_t j = 0; j < model->n_forces; j++) { /* the operating forces' band-passes */
@@ -210,12 +225,12 @@ static int evaluate_frequency(const lhd_vehicle *veh, const lhd_model *model,
   for (size_t p = 0; p < cs.n; p++) max_delay = fmax(max_delay, cs.delay_s[p]);
   double *grid = NULL;
   size_t ng = 0;
-  status = build_grid(veh, model, in->speed_m_s, max_delay,
-                      in->grid_refine > 0 ? in->grid_refine : 1.0, &grid, &ng);
-  if (status) return status;
   size_t ny = 3 + n_out;
   response_transfer te;
   status = response_transfer_init(&te, model, in->speed_m_s, &cs, outs, n_out);
+  if (!status)
+    status = build_grid(veh, model, &te, in->speed_m_s, max_delay,
+                        in->grid_refine > 0 ? in->grid_refine : 1.0, &grid, &ng);
   double *pw = malloc(ny * te.n_comp * RESPONSE_TRANSFER_BLOCK * sizeof *pw);
   double *prev = calloc(ny, sizeof *prev), *cur = calloc(ny, sizeof *cur);
   double *sum = calloc(ny, sizeof *sum);
