@@ -20,6 +20,9 @@ find_package(OpenMP REQUIRED COMPONENTS C)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
 pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
+# The report's figures: PLplot with its cairo drivers (pngcairo, svgcairo; Debian
+# libplplot-dev plplot-driver-cairo), used only by reports/plot.c.
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 set(LHD_WARNINGS -Wall -Wextra -Wshadow -Wconversion -Wmissing-prototypes
     -Wstrict-prototypes -Wpedantic)
@@ -60,7 +63,7 @@ target_link_libraries(lhdopt_core PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS
 lhd_add_layer(lhdopt_optim optim)
 target_link_libraries(lhdopt_optim PUBLIC lhdopt_core PRIVATE NLopt::nlopt OpenMP::OpenMP_C)
 lhd_add_layer(lhdopt_reports reports)
-target_link_libraries(lhdopt_reports PUBLIC lhdopt_core)
+target_link_libraries(lhdopt_reports PUBLIC lhdopt_core PRIVATE PkgConfig::PLPLOT PkgConfig::FYAML)
 lhd_add_layer(lhdopt_studies studies)
 target_link_libraries(lhdopt_studies PUBLIC lhdopt_optim PRIVATE PkgConfig::FYAML OpenMP::OpenMP_C)
 
@@ -79,7 +82,7 @@ target_include_directories(lhdopt_lib PUBLIC
 target_link_libraries(lhdopt_lib
   PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m
   PRIVATE NLopt::nlopt SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
-          SUNDIALS::sunmatrixdense_shared PkgConfig::FYAML OpenMP::OpenMP_C)
+          SUNDIALS::sunmatrixdense_shared PkgConfig::FYAML PkgConfig::PLPLOT OpenMP::OpenMP_C)
 # A shared liblhdopt exports only the lhd_ API (internal helpers stay inside).
 if(BUILD_SHARED_LIBS)
   target_link_options(lhdopt_lib PRIVATE "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cmake/lhdopt.map")
@@ -107,7 +110,8 @@ install(TARGETS lhdopt lhdopt_lib
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES ${LHD_PUBLIC_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lhdopt)
-install(DIRECTORY studies/vehicles DESTINATION ${CMAKE_INSTALL_DATADIR}/lhdopt)
+install(DIRECTORY studies/vehicles studies/seats studies/calibration
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/lhdopt)
 file(GLOB LHD_BUNDLED_STUDIES studies/*.yaml)
 install(FILES ${LHD_BUNDLED_STUDIES} DESTINATION ${CMAKE_INSTALL_DATADIR}/lhdopt)
 configure_file(cmake/lhdopt.pc.in ${CMAKE_CURRENT_BINARY_DIR}/lhdopt.pc @ONLY)

@@ -2,7 +2,8 @@
 # One-command set-up for a fresh Debian 12 machine: installs the Debian packages lhdopt needs
 # (only those missing), configures and builds, then runs the main job or the tests.
 #
-#   ./setup.sh run              build, then run the main job on the bundled default study
+#   ./setup.sh run              build, then run the main job on the bundled default study and
+#                               write its report (out/default/report.html)
 #   ./setup.sh test             build, then run the whole test suite (ctest)
 #   ./setup.sh test --sanitize  the same in an ASan+UBSan build (build-asan/)
 #   ./setup.sh build            only install and build
@@ -13,7 +14,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 PACKAGES=(build-essential cmake pkg-config libnlopt-dev liblapacke-dev libopenblas-dev
-          libsundials-dev libfyaml-dev libcmocka-dev python3)
+          libsundials-dev libfyaml-dev libcmocka-dev python3 libplplot-dev plplot-driver-cairo)
 # fuzz: clang with its libFuzzer and sanitizer runtimes, and LLVM's OpenMP (clang cannot use
 # gcc's libgomp headers)
 FUZZ_PACKAGES=(clang libclang-rt-14-dev libomp-dev)
@@ -56,13 +57,21 @@ fi
 
 install_missing
 cmake -S . -B "$build_dir" "${cmake_args[@]}" >/dev/null
+if [ $sanitize = 1 ]; then
+  # fontconfig (under PLplot's cairo drivers) keeps its font caches until the process ends:
+  # not lhdopt's leaks
+  printf 'leak:libfontconfig.so\n' > "$build_dir/lsan.supp"
+  export LSAN_OPTIONS="suppressions=$PWD/$build_dir/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+fi
 cmake --build "$build_dir" -j "$(nproc)"
 
 case "$mode" in
   build) ;;
   run)
-    # The main job: optimize the default study (seat and cab mounts of the R1700G-class loader).
-    "$build_dir/lhdopt" optimize studies/default.yaml --out out/default
+    # The main job: optimize the default study (seat and cab mounts of the R1700G-class loader),
+    # ending with its report, out/default/report.html.
+    "$build_dir/lhdopt" optimize studies/default.yaml --out out/default --report
+    echo "report: out/default/report.html"
     ;;
   test)
     (cd "$build_dir" && ctest --output-on-failure -j "$(nproc)")

@@ -24,80 +24,242 @@ void lhd_ensemble_result_free(lhd_ensemble_result *result) {
   free(result->av_m_s2);
   free(result->output_rms);
   free(result->output_static);
+  free(result->d_aw_m_s2);
+  free(result->d_output_rms);
+  free(result->d_output_static);
   memset(result, 0, sizeof *result);
 }
 
-int lhd_ensemble_evaluate(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
-                          enum lhd_response_method method, int threads,
-                          lhd_ensemble_result *result) {
+int lhd_scenario_vehicle(const lhd_vehicle *vehicle, const lhd_scenario *sc, lhd_vehicle *out,
+                         lhd_diag *why) {
+  if (out) memset(out, 0, sizeof *out);
+  if (!vehicle || !sc || !out) return LHD_EINVAL;
+  int status = lhd_vehicle_copy(vehicle, out);
+  for (size_t i = 0; i < sc->n_overrides && !status; i++) {
+    const lhd_param_value *o = &sc->overrides[i];
+    int released = lhd_vehicle_param_release(out, o->param);
+    status = released < 0 ? released : LHD_OK;
+    if (!status) status = lhd_vehicle_param_set(out, o->param, o->value);
+    if (status) lhd_diag_set(why, "cannot set %s = %g: %s", o->param, o->value,
+                             lhd_strerror(status));
+  }
+  if (status) lhd_vehicle_free(out);
+  return status;
+}
+
+/* The model of slot m's vehicle `v` (the scenario's overrides applied when `sc` is not NULL)
+ * for load case l, with its outputs. */
+static int slot_model(const lhd_vehicle *v, const lhd_scenario *sc, size_t l, lhd_vehicle *own,
+                      lhd_model *model, lhd_output **outs, size_t *n_outs, lhd_diag *why) {
+  int status = sc ? lhd_scenario_vehicle(v, sc, own, why) : LHD_OK;
+  if (sc && !status) v = own;
+  if (!status) status = lhd_model_assemble(v, l, model, why);
+  if (!status) status = lhd_response_outputs(v, model, outs, n_outs);
+  return status;
+}
+
+/* 1 when scenario s's basis is an earlier scenario's. */
+static int scenario_shares(lhd_response_basis *const *basis, size_t s) {
+  for (size_t e = 0; e < s; e++)
+    if (basis[e] == basis[s]) return 1;
+  return 0;
+}
+
+/* lhd_ensemble_evaluate, and with n_params > 0 lhd_ensemble_evaluate_tangent. */
+static int ensemble_run(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
+                        enum lhd_response_method method, int threads,
+                        const lhd_ensemble_param *params, size_t np,
+                        lhd_output_filter needed, void *user, lhd_ensemble_result *result) {
   if (result) memset(result, 0, sizeof *result);
   if (!vehicle || !ensemble || !result || !ensemble->n_scenarios) return LHD_EINVAL;
+  for (size_t p = 0; p < np; p++)
+    if (!params[p].lo || !params[p].hi || !(params[p].span != 0.0)) return LHD_EINVAL;
   size_t ns = ensemble->n_scenarios, nl = vehicle->n_load_cases;
   for (size_t s = 0; s < ns; s++)
     if (ensemble->scenarios[s].load_case >= nl) return LHD_EINVAL;
   lhd_ensemble_result r;
   memset(&r, 0, sizeof r);
-  lhd_model *models = calloc(nl, sizeof *models);
-  int *model_status = malloc(nl * sizeof *model_status);
-  lhd_output **outs = calloc(nl, sizeof *outs);
-  size_t *n_outs = calloc(nl, sizeof *n_outs);
+  /* model slots: one per load case for the scenarios without overrides, then one per scenario
+     with overrides (its own vehicle copy) */
+  size_t nm = nl;
+  for (size_t s = 0; s < ns; s++) nm += ensemble->scenarios[s].n_overrides > 0;
+  lhd_model *models = calloc(nm, sizeof *models);
+  int *model_status = malloc(nm * sizeof *model_status);
+  lhd_output **outs = calloc(nm, sizeof *outs);
+  size_t *n_outs = calloc(nm, sizeof *n_outs);
+  size_t *slot = malloc(ns * sizeof *slot);
+  lhd_vehicle *own = calloc(nm, sizeof *own);  /* [slot] the overridden vehicles (nl.. nm) */
   r.n_scenarios = ns;
   r.status = malloc(ns * sizeof *r.status);
   r.method_used = malloc(ns * sizeof *r.method_used);
   r.reason = calloc(ns, sizeof *r.reason);
-  lhd_diag *model_why = calloc(nl, sizeof *model_why);
+  lhd_diag *model_why = calloc(nm, sizeof *model_why);
   r.aw_m_s2 = calloc(ns, sizeof *r.aw_m_s2);
   r.av_m_s2 = calloc(ns, sizeof *r.av_m_s2);
+  /* the perturbed models: [2 * (m * np + p) + 0 / 1] for theta - h / theta + h */
+  size_t nt = 2 * nm * np;
+  lhd_model *tmodels = calloc(nt ? nt : 1, sizeof *tmodels);
+  lhd_vehicle *town = calloc(nt ? nt : 1, sizeof *town);
+  lhd_output **touts = calloc(nt ? nt : 1, sizeof *touts);
+  size_t *tn_outs = calloc(nt ? nt : 1, sizeof *tn_outs);
+  lhd_response_param *rparams = calloc(ns * np + 1, sizeof *rparams);
+  int *tangent_status = calloc(nm, sizeof *tangent_status); /* [slot] its perturbed models' */
   int status = LHD_ENOMEM;
-  if (!models || !model_status || !outs || !n_outs || !r.status || !r.method_used || !r.reason ||
-      !model_why || !r.aw_m_s2 || !r.av_m_s2)
+  if (!models || !model_status || !outs || !n_outs || !slot || !own || !r.status ||
+      !r.method_used || !r.reason || !model_why || !r.aw_m_s2 || !r.av_m_s2 || !tmodels ||
+      !town || !touts || !tn_outs || !rparams || !tangent_status)
     goto done;
-  /* one model per load case that is used */
-  for (size_t l = 0; l < nl; l++) {
-    int used = 0;
-    for (size_t s = 0; s < ns; s++) used |= ensemble->scenarios[s].load_case == l;
-    model_status[l] = LHD_EINVAL;
+  for (size_t m = 0, extra = nl; m < ns; m++)
+    slot[m] = ensemble->scenarios[m].n_overrides ? extra++ : ensemble->scenarios[m].load_case;
+  for (size_t m = 0; m < nm; m++) model_status[m] = LHD_EINVAL;
+  /* one model per slot that is used */
+  for (size_t m = 0; m < nm; m++) {
+    const lhd_vehicle *v = vehicle;
+    size_t l = m, used = 0;
+    for (size_t s = 0; s < ns; s++)
+      if (slot[s] == m) {
+        used = 1;
+        l = ensemble->scenarios[s].load_case;
+        if (m >= nl && (model_status[m] = lhd_scenario_vehicle(vehicle, &ensemble->scenarios[s],
+                                                               &own[m], &model_why[m])))
+          used = 0;
+        if (m >= nl) v = &own[m];
+        break;
+      }
     if (!used) continue;
-    model_status[l] = lhd_model_assemble(vehicle, l, &models[l], &model_why[l]);
-    if (!model_status[l])
-      model_status[l] = lhd_response_outputs(vehicle, &models[l], &outs[l], &n_outs[l]);
-    if (!model_status[l] && !r.outputs) {
-      r.n_outputs = n_outs[l];
+    model_status[m] = lhd_model_assemble(v, l, &models[m], &model_why[m]);
+    if (!model_status[m])
+      model_status[m] = lhd_response_outputs(v, &models[m], &outs[m], &n_outs[m]);
+    const lhd_scenario *sc = NULL;
+    for (size_t s2 = 0; m >= nl && s2 < ns && !sc; s2++)
+      if (slot[s2] == m) sc = &ensemble->scenarios[s2];
+    /* a perturbed model that fails costs the slot its derivatives, not its value */
+    for (size_t t = 2 * m * np; t < 2 * (m + 1) * np && !model_status[m]; t++) {
+      const lhd_ensemble_param *pa = &params[(t / 2) % np];
+      int ts = slot_model(t % 2 ? pa->hi : pa->lo, sc, l, &town[t], &tmodels[t], &touts[t],
+                          &tn_outs[t], NULL);
+      if (!ts && tn_outs[t] != n_outs[m]) ts = LHD_EINVAL;
+      if (ts && !tangent_status[m]) tangent_status[m] = ts;
+    }
+    if (!model_status[m] && !r.outputs) {
+      r.n_outputs = n_outs[m];
       r.outputs = malloc((r.n_outputs ? r.n_outputs : 1) * sizeof *r.outputs);
       if (!r.outputs) goto done;
-      memcpy(r.outputs, outs[l], r.n_outputs * sizeof *r.outputs);
+      memcpy(r.outputs, outs[m], r.n_outputs * sizeof *r.outputs);
     }
   }
   size_t no = r.n_outputs;
   r.output_rms = calloc(ns * (no ? no : 1), sizeof *r.output_rms);
   r.output_static = calloc(ns * (no ? no : 1), sizeof *r.output_static);
   if (!r.output_rms || !r.output_static) goto done;
+  size_t ny = 3 + no;
+  double *d_rms = NULL;
+  unsigned char *need = NULL;
+  if (np) {
+    r.n_params = np;
+    r.tangent_valid = 1;
+    r.d_aw_m_s2 = calloc(np * ns * 3, sizeof *r.d_aw_m_s2);
+    r.d_output_rms = calloc(np * ns * (no ? no : 1), sizeof *r.d_output_rms);
+    r.d_output_static = calloc(np * ns * (no ? no : 1), sizeof *r.d_output_static);
+    d_rms = calloc(ns * np * ny, sizeof *d_rms);
+    need = malloc(ny);
+    if (!r.d_aw_m_s2 || !r.d_output_rms || !r.d_output_static || !d_rms || !need) {
+      free(d_rms);
+      free(need);
+      goto done;
+    }
+    for (size_t y = 0; y < ny; y++)
+      need[y] = y < 3 || !needed || needed(&r.outputs[y - 3], user);
+  }
+  int tangent_ok = 1;
 
+  /* scenarios with the same model at the same speed (any speed for a model that does not depend
+     on it) share one decomposition of the vehicle's state matrix */
+  lhd_response_basis **basis = calloc(ns, sizeof *basis);
+  if (!basis) {
+    free(d_rms);
+    free(need);
+    goto done;
+  }
+  for (size_t s = 0; method == LHD_RESPONSE_COVARIANCE && s < ns; s++) {
+    size_t m = slot[s];
+    if (model_status[m] || basis[s]) continue;
+    int by_speed = lhd_model_speed_dependent(&models[m]);
+    for (size_t s2 = s + 1; s2 < ns; s2++) {
+      if (slot[s2] != m || (by_speed && ensemble->scenarios[s2].speed_m_s !=
+                                            ensemble->scenarios[s].speed_m_s))
+        continue;
+      if (!basis[s] &&
+          lhd_response_basis_compute(&models[m], ensemble->scenarios[s].speed_m_s, &basis[s]))
+        break; /* each scenario then finds its own failure */
+      basis[s2] = basis[s];
+    }
+  }
   int team = threads > 0 ? threads : omp_get_max_threads();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(team)
   for (size_t s = 0; s < ns; s++) {
     const lhd_scenario *sc = &ensemble->scenarios[s];
-    size_t l = sc->load_case;
+    size_t m = slot[s];
+    const lhd_vehicle *v = m >= nl ? &own[m] : vehicle;
     r.method_used[s] = (int)method;
-    if (model_status[l]) {
-      r.status[s] = model_status[l];
-      lhd_diag_set(&r.reason[s], "load case %s: %s", vehicle->load_cases[l].name,
-                   lhd_diag_text(&model_why[l], model_status[l]));
+    if (model_status[m]) {
+      r.status[s] = model_status[m];
+      lhd_diag_set(&r.reason[s], "%s %s: %s", m >= nl ? "scenario vehicle" : "load case",
+                   m >= nl ? sc->name : vehicle->load_cases[m].name,
+                   lhd_diag_text(&model_why[m], model_status[m]));
       continue;
     }
     lhd_response_input in = {.speed_m_s = sc->speed_m_s, .road = &sc->road,
-                             .force_scale = sc->force_scale};
+                             .force_scale = sc->force_scale, .basis = basis[s]};
     lhd_response_result res = {.output_rms = r.output_rms + s * no};
-    r.status[s] = lhd_response_evaluate(vehicle, &models[l], outs[l], n_outs[l], &in, method, &res);
+    int tangent = np > 0 && n_outs[m] == no && !tangent_status[m];
+    if (tangent) {
+      lhd_response_param *rp = rparams + s * np;
+      for (size_t p = 0; p < np; p++) {
+        size_t t = 2 * (m * np + p);
+        const lhd_ensemble_param *pa = &params[p];
+        rp[p] = (lhd_response_param){m >= nl ? &town[t] : pa->lo, m >= nl ? &town[t + 1] : pa->hi,
+                                     &tmodels[t], &tmodels[t + 1], pa->span};
+      }
+      r.status[s] = lhd_response_tangent(v, &models[m], outs[m], n_outs[m], &in, rp, np, need,
+                                         &res, d_rms + s * np * ny);
+      if (r.status[s]) tangent = 0;
+    }
+    if (!tangent) {
+      if (np) {
+#pragma omp atomic write
+        tangent_ok = 0;
+      }
+      r.status[s] = lhd_response_evaluate(v, &models[m], outs[m], n_outs[m], &in, method, &res);
+    }
     if (res.grid_points > 0) r.method_used[s] = LHD_RESPONSE_FREQUENCY;
     if (r.status[s]) lhd_diag_set(&r.reason[s], "%s", lhd_strerror(r.status[s]));
-    for (size_t o = 0; o < no; o++) r.output_static[s * no + o] = outs[l][o].static_value;
+    for (size_t o = 0; o < no && o < n_outs[m]; o++)
+      r.output_static[s * no + o] = outs[m][o].static_value;
     if (!r.status[s]) {
       memcpy(r.aw_m_s2[s], res.aw_m_s2, sizeof res.aw_m_s2);
       r.av_m_s2[s] = lhd_wbv_vector_sum(res.aw_m_s2, lhd_wbv_health_k);
     }
   }
 
+  for (size_t s = 0; s < ns; s++) /* each shared basis once, from the scenario that made it */
+    if (basis[s] && !scenario_shares(basis, s)) lhd_response_basis_free(basis[s]);
+  free(basis);
+  for (size_t p = 0; p < np; p++)
+    for (size_t s = 0; s < ns; s++) {
+      const double *d = d_rms + (s * np + p) * ny;
+      size_t m = slot[s];
+      for (size_t a = 0; a < 3; a++) r.d_aw_m_s2[(p * ns + s) * 3 + a] = d[a];
+      for (size_t o = 0; o < no && !model_status[m] && !tangent_status[m]; o++) {
+        size_t t = 2 * (m * np + p);
+        r.d_output_rms[(p * ns + s) * no + o] = d[3 + o];
+        r.d_output_static[(p * ns + s) * no + o] =
+            (touts[t + 1][o].static_value - touts[t][o].static_value) / params[p].span;
+      }
+    }
+  if (np) r.tangent_valid = tangent_ok;
+  free(d_rms);
+  free(need);
   r.exposure_valid = 1;
   for (size_t s = 0; s < ns; s++) r.exposure_valid &= r.status[s] == LHD_OK;
   if (r.exposure_valid) {
@@ -118,11 +280,25 @@ int lhd_ensemble_evaluate(const lhd_vehicle *vehicle, const lhd_ensemble *ensemb
   }
   status = LHD_OK;
 done:
-  for (size_t l = 0; models && l < nl; l++) {
-    if (outs) free(outs[l]);
-    lhd_model_free(&models[l]);
+  for (size_t m = 0; models && m < nm; m++) {
+    if (outs) free(outs[m]);
+    lhd_model_free(&models[m]);
+    if (own) lhd_vehicle_free(&own[m]);
   }
+  for (size_t t = 0; tmodels && touts && town && t < nt; t++) {
+    free(touts[t]);
+    lhd_model_free(&tmodels[t]);
+    lhd_vehicle_free(&town[t]);
+  }
+  free(tmodels);
+  free(town);
+  free(touts);
+  free(tn_outs);
+  free(rparams);
+  free(tangent_status);
   free(models);
+  free(own);
+  free(slot);
   free(model_status);
   free(model_why);
   free(outs);
@@ -130,4 +306,20 @@ done:
   if (status) lhd_ensemble_result_free(&r);
   else *result = r;
   return status;
+}
+
+int lhd_ensemble_evaluate(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
+                          enum lhd_response_method method, int threads,
+                          lhd_ensemble_result *result) {
+  return ensemble_run(vehicle, ensemble, method, threads, NULL, 0, NULL, NULL, result);
+}
+
+int lhd_ensemble_evaluate_tangent(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
+                                  int threads, const lhd_ensemble_param *params,
+                                  size_t n_params, lhd_output_filter needed, void *user,
+                                  lhd_ensemble_result *result) {
+  if (result) memset(result, 0, sizeof *result);
+  if (n_params && !params) return LHD_EINVAL;
+  return ensemble_run(vehicle, ensemble, LHD_RESPONSE_COVARIANCE, threads, params, n_params,
+                      needed, user, result);
 }

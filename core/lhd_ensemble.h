@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #include "lhd_response.h"
+#include "lhd_operator.h"
 #include "lhd_road.h"
 #include "lhd_vehicle.h"
 #include "lhd_wbv.h"
@@ -15,6 +16,15 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* Most vehicle parameters a scenario may set for itself. */
+#define LHD_SCENARIO_OVERRIDES_MAX 8
+
+/* A named vehicle parameter (lhd_vehicle_param_set) and its value in SI units. */
+typedef struct {
+  char param[2 * LHD_NAME_MAX];
+  double value;
+} lhd_param_value;
 
 typedef struct {
   char name[LHD_NAME_MAX];
@@ -24,11 +34,20 @@ typedef struct {
   double hours;             /* daily exposure in this scenario, h (> 0) */
   double force_scale[LHD_OPERATING_FORCES_MAX]; /* multiplier of each operating force's r.m.s.
                                in this scenario (vehicle order; 1 unless the study says) */
+  int isolators_locked;     /* the seat's lockable fore-aft and lateral isolators are locked in
+                               this scenario (e.g. while digging); acted on by the retrofit */
+  lhd_param_value overrides[LHD_SCENARIO_OVERRIDES_MAX]; /* [n_overrides] vehicle parameters
+                               that differ in this scenario, applied over the vehicle given to
+                               the evaluation (over a design too) */
+  size_t n_overrides;
 } lhd_scenario;
 
 typedef struct {
   lhd_scenario *scenarios;  /* [n_scenarios], owned */
   size_t n_scenarios;
+  lhd_operator_population operators; /* who works the day; lhd_ensemble_evaluate evaluates the
+                               vehicle as given (its own operator), the design evaluation
+                               (lhd_design_problem.h) every operator of the population */
 } lhd_ensemble;
 
 typedef struct {
@@ -48,12 +67,35 @@ typedef struct {
                                case (deflection m, tyre load N) */
   int exposure_valid;       /* 1 when every scenario succeeded */
   lhd_wbv_exposure exposure;/* daily exposure (A(8), Gaussian-estimate VDV) over the ensemble */
+  /* derivatives (lhd_ensemble_evaluate_tangent; n_params 0 and NULL otherwise) */
+  size_t n_params;
+  int tangent_valid;        /* 1 when every scenario's derivatives were computed */
+  double *d_aw_m_s2;        /* [n_params x n_scenarios x 3] d aw / d theta_p, m/s^2 per unit */
+  double *d_output_rms;     /* [n_params x n_scenarios x n_outputs] d rms / d theta_p of the
+                               outputs asked for (0 for the others), m or N per unit */
+  double *d_output_static;  /* [n_params x n_scenarios x n_outputs] d static value / d theta_p
+                               (central difference of the assembled models), m or N per unit */
 } lhd_ensemble_result;
+
+/* One parameter of lhd_ensemble_evaluate_tangent: the vehicle with the parameter at theta - h
+ * and at theta + h (everything else as the evaluated vehicle). */
+typedef struct {
+  const lhd_vehicle *lo, *hi;
+  double span;              /* (theta + h) - (theta - h), in the parameter's unit */
+} lhd_ensemble_param;
+
+/* The vehicle a scenario runs on: a copy of `vehicle` (*out, zeroed first; lhd_vehicle_free)
+ * with the scenario's overrides applied, a rigid direction released as a design variable
+ * releases it. Errors: LHD_EINVAL, LHD_ENOMEM, LHD_ENOTFOUND (an unknown parameter; diag names
+ * it). */
+int lhd_scenario_vehicle(const lhd_vehicle *vehicle, const lhd_scenario *scenario,
+                         lhd_vehicle *out, lhd_diag *diag);
 
 /* Free an ensemble's scenarios; NULL is a no-op. */
 void lhd_ensemble_free(lhd_ensemble *ensemble);
 
 /* Evaluate every scenario with `method` (threads: OpenMP team size, 0 = the OpenMP default).
+ * A scenario with overrides is evaluated on its own copy of the vehicle with them applied.
  * A scenario that fails - also one whose load case cannot be assembled - is recorded in
  * status[] and the others go on; the call itself fails only on bad arguments (LHD_EINVAL) or
  * memory (LHD_ENOMEM).
@@ -61,6 +103,20 @@ void lhd_ensemble_free(lhd_ensemble *ensemble);
 int lhd_ensemble_evaluate(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
                           enum lhd_response_method method, int threads,
                           lhd_ensemble_result *result);
+
+/* Which constraint outputs lhd_ensemble_evaluate_tangent differentiates (non-zero: this one). */
+typedef int (*lhd_output_filter)(const lhd_output *output, void *user);
+
+/* lhd_ensemble_evaluate on the covariance path, with the derivatives of every scenario's
+ * weighted r.m.s. and of the outputs `needed` accepts (NULL: all) with respect to n_params
+ * parameters (lhd_response_tangent; the result's values are those of
+ * lhd_ensemble_evaluate, bit for bit). A scenario whose derivatives cannot be had (the
+ * covariance path hands it to the frequency path) keeps its value and clears tangent_valid.
+ * Errors as lhd_ensemble_evaluate; LHD_EINVAL also for a parameter without both vehicles. */
+int lhd_ensemble_evaluate_tangent(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
+                                  int threads, const lhd_ensemble_param *params,
+                                  size_t n_params, lhd_output_filter needed, void *user,
+                                  lhd_ensemble_result *result);
 
 /* Free a result's arrays and zero it; NULL is a no-op. */
 void lhd_ensemble_result_free(lhd_ensemble_result *result);

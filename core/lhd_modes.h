@@ -64,6 +64,19 @@ int lhd_modes_compute(const lhd_model *model, lhd_modes *out, lhd_diag *diag);
 /* The same at speed_m_s (> 0). Errors as above and LHD_EINVAL. */
 int lhd_modes_compute_at(const lhd_model *model, double speed_m_s, lhd_modes *out, lhd_diag *diag);
 
+/* The undamped modes alone (frequencies, shapes, energy shares, dominant bodies): what a check
+ * of natural frequencies needs, without the state matrix's eigenvalue problem. The damped fields
+ * are NaN (damped_freq_hz, damping_ratio), 0 (overdamped) and empty (poles, relaxation poles)
+ * until lhd_modes_add_damped. Errors as lhd_modes_compute, without the damped ones. */
+int lhd_modes_compute_undamped(const lhd_model *model, lhd_modes *out, lhd_diag *diag);
+
+/* Complete undamped modes of `model` (lhd_modes_compute_undamped) with the damped ones at
+ * speed_m_s (> 0); a no-op when they are there at that speed (LHD_EINVAL at another). The
+ * result is identical to lhd_modes_compute_at's. On failure *modes is freed (zeroed).
+ * Errors: those of lhd_modes_compute_at, LHD_EINVAL. */
+int lhd_modes_add_damped(const lhd_model *model, double speed_m_s, lhd_modes *modes,
+                         lhd_diag *diag);
+
 /* Free the arrays of `modes` and zero it; NULL is a no-op. */
 void lhd_modes_free(lhd_modes *modes);
 

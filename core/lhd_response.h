@@ -5,8 +5,8 @@
  * Two independent evaluations of the same quantities (docs/study-format.md):
  *  - frequency domain: H(w) = (K - w^2 M + i w C)^-1 (Bk + i w Bc) u(w) with the road's cross
  *    spectra (track coherence, wheelbase delay e^{-i w tau}), weighted by |W(f)|^2 and integrated
- *    by the trapezoidal rule on a grid refined around every lightly damped mode and fine enough
- *    for the delay's cos(w tau) ripple;
+ *    in ln f by Simpson's rule (with the power-law tail beyond the grid) on a grid refined
+ *    around every lightly damped mode and fine enough for the delay's cos(w tau) ripple;
  *  - covariance (exact): vehicle + road shaping filters + weighting filters as one state space
  *    driven by white noise; the wheelbase delay is exact, not a Pade approximation: the
  *    covariance is sum_gh P_gh with P_gh = e^{A (tau_h - tau_g)} X_gh, A X_gh + X_gh A^T +
@@ -62,6 +62,20 @@ typedef struct {
 int lhd_response_outputs(const lhd_vehicle *vehicle, const lhd_model *model,
                          lhd_output **outputs, size_t *count);
 
+/* The eigen-decomposition of a model's own state matrix at a speed (lhd_state_space.h): what
+ * the covariance evaluations of scenarios with the same model at the same speed - or at any
+ * speed when the model does not depend on it (lhd_model_speed_dependent) - share, one LAPACK
+ * dgeev for all of them; the results are those of each computing its own. */
+typedef struct lhd_response_basis lhd_response_basis;
+
+/* Errors: LHD_EINVAL, LHD_ENOMEM, LHD_ELAPACK, LHD_EUNSTABLE, LHD_ENUMERIC. */
+int lhd_response_basis_compute(const lhd_model *model, double speed_m_s,
+                               lhd_response_basis **out);
+void lhd_response_basis_free(lhd_response_basis *basis);
+
+/* 1 when the model's state matrix depends on the speed (a rolling tyre's slip damper). */
+int lhd_model_speed_dependent(const lhd_model *model);
+
 typedef struct {
   double speed_m_s;       /* > 0 */
   const lhd_road *road;
@@ -71,6 +85,8 @@ typedef struct {
                              NULL = ISO 2631-1 seated health: Wd, Wd, Wk */
   const double *force_scale; /* [n_forces] multiplier of each operating force's r.m.s., >= 0;
                                 NULL = 1 (the vehicle's intensities) */
+  const lhd_response_basis *basis; /* covariance path: this model's decomposition at this speed
+                                (lhd_response_basis_compute), NULL = computed here */
 } lhd_response_input;
 
 typedef struct {
@@ -88,6 +104,32 @@ int lhd_response_evaluate(const lhd_vehicle *vehicle, const lhd_model *model,
                           const lhd_output *outputs, size_t n_outputs,
                           const lhd_response_input *input, enum lhd_response_method method,
                           lhd_response_result *result);
+
+/* One parameter for lhd_response_tangent: the model (and its vehicle) assembled with the
+ * parameter at theta - h and at theta + h, everything else as in the evaluated model. */
+typedef struct {
+  const lhd_vehicle *vehicle_lo, *vehicle_hi;
+  const lhd_model *model_lo, *model_hi;
+  double span;                      /* (theta + h) - (theta - h), in the parameter's unit */
+} lhd_response_param;
+
+/* The covariance path's result (bit-identical to lhd_response_evaluate's) and the derivatives
+ * of its r.m.s. values with respect to n_params parameters: d_rms[p * (3 + n_outputs) + y] for
+ * y = the three weighted seat axes (m/s^2 per unit), then the outputs (m or N per unit), where
+ * need[y] is non-zero (need NULL: all; 0 elsewhere). The derivative is that of the covariance
+ * solution with respect to the state-space matrices, exact (the Lyapunov solves and the
+ * wheelbase delay's e^{A tau} differentiated in the same eigenbasis), times the matrices'
+ * derivative, which is the central difference of the two assembled models: exact up to
+ * rounding for a parameter the matrices are linear in (a stiffness, a damping), second-order
+ * (relative error of order h^2) otherwise (a mass). No eigenvalue problem is solved again.
+ * Errors: those of lhd_response_evaluate; LHD_ENUMERIC also when the covariance path cannot
+ * give the scenario (an ill-conditioned eigenbasis, which lhd_response_evaluate hands to the
+ * frequency path); LHD_EINVAL when a perturbed model differs in size. */
+int lhd_response_tangent(const lhd_vehicle *vehicle, const lhd_model *model,
+                         const lhd_output *outputs, size_t n_outputs,
+                         const lhd_response_input *input, const lhd_response_param *params,
+                         size_t n_params, const unsigned char *need,
+                         lhd_response_result *result, double *d_rms);
 
 /* Frequency-domain seat acceleration PSDs (one-sided, (m/s^2)^2/Hz) on a caller-given grid:
  * psd[6 * k + j] for frequency k: j = 0..2 unweighted x y z, 3..5 weighted. Errors as above. */

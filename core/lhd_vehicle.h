@@ -127,6 +127,11 @@ typedef struct {
   double seat_yaw_deg;          /* the operator's facing direction, degrees counter-clockwise
                                    from the vehicle's x (90: facing left); the seat output's ISO
                                    x and y axes follow the operator */
+  int seat_base_body;            /* body of the seat's base point (cab floor under the seat), -1 =
+                                    none given */
+  double seat_base_point_m[3];   /* seat base point, vehicle frame, m */
+  double seat_operator_mass_kg;  /* operator's body mass included in the seat body's mass, kg; 0 =
+                                    not given */
   lhd_operating_force *operating_forces; /* [n_operating_forces <= LHD_OPERATING_FORCES_MAX],
                                             owned */
   size_t n_operating_forces;

@@ -109,6 +109,14 @@ int lhd_wbv_axis_feed(lhd_wbv_axis *axis, const double *accel_m_s2, size_t n);
  * Errors: LHD_EINVAL (NULL, no samples yet). */
 int lhd_wbv_axis_metrics_get(const lhd_wbv_axis *axis, lhd_wbv_axis_metrics *out);
 
+/* The metrics of one axis over several pieces of one record (a log split at its gaps), each
+ * evaluated on its own: durations and samples add, means and r.m.s. values are time-weighted
+ * (sqrt(sum a_i^2 T_i / sum T_i)), VDV = (sum VDV_i^4)^(1/4), peak and MTVV are the largest
+ * (MTVV NaN when no piece lasted a window), then the crest factor, ratios and verdicts of the
+ * whole. Errors: LHD_EINVAL (NULL, n = 0, a piece without samples). */
+int lhd_wbv_axis_metrics_combine(const lhd_wbv_axis_metrics *parts, size_t n,
+                                 lhd_wbv_axis_metrics *out);
+
 /* ---- combining axes and exposure phases ---------------------------------------------------- */
 
 /* Vector sum sqrt(sum (k_j a_j)^2) (ISO 2631-1 eq. (10)) of three per-axis values. NaN if any

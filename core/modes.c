@@ -293,6 +293,26 @@ int lhd_modes_compute(const lhd_model *model, lhd_modes *out, lhd_diag *diag) {
 int lhd_modes_compute_at(const lhd_model *model, double speed_m_s, lhd_modes *out, lhd_diag *diag) {
   if (out) memset(out, 0, sizeof *out);
   if (!model || !out || !model->n || !(speed_m_s > 0.0)) return LHD_EINVAL;
+  int status = lhd_modes_compute_undamped(model, out, diag);
+  if (!status) status = lhd_modes_add_damped(model, speed_m_s, out, diag);
+  return status;
+}
+
+int lhd_modes_add_damped(const lhd_model *model, double speed_m_s, lhd_modes *modes,
+                         lhd_diag *diag) {
+  if (!model || !modes || modes->n != model->n || !modes->shape || !(speed_m_s > 0.0))
+    return LHD_EINVAL;
+  if (modes->pole_re) return modes->speed_m_s == speed_m_s ? LHD_OK : LHD_EINVAL; /* there */
+  modes->speed_m_s = speed_m_s;
+  int status = damped_modes(model, speed_m_s, modes, diag);
+  if (status == LHD_ENOMEM) lhd_diag_set(diag, "out of memory");
+  if (status) lhd_modes_free(modes);
+  return status;
+}
+
+int lhd_modes_compute_undamped(const lhd_model *model, lhd_modes *out, lhd_diag *diag) {
+  if (out) memset(out, 0, sizeof *out);
+  if (!model || !out || !model->n) return LHD_EINVAL;
   lhd_diag_clear(diag);
   size_t n = model->n, nb = model->n_bodies, nc = model->n_connections;
   lhd_modes modes;
@@ -312,7 +332,6 @@ int lhd_modes_compute_at(const lhd_model *model, double speed_m_s, lhd_modes *ou
   modes.dominant_body = malloc(n * sizeof *modes.dominant_body);
   modes.overdamped = malloc(n * sizeof *modes.overdamped);
   modes.series_share = malloc(n * sizeof *modes.series_share);
-  modes.speed_m_s = speed_m_s;
   if (!Mcopy || !lambda || !q_full || !modes.freq_hz || !modes.shape || !modes.damped_freq_hz ||
       !modes.damping_ratio || !modes.kinetic_share || !modes.strain_share ||
       !modes.dominant_body || !modes.overdamped || !modes.series_share)
@@ -360,9 +379,11 @@ int lhd_modes_compute_at(const lhd_model *model, double speed_m_s, lhd_modes *ou
       if (modes.kinetic_share[j * nb + i] > modes.kinetic_share[j * nb + (size_t)dominant])
         dominant = (int)i;
     modes.dominant_body[j] = dominant;
+    /* the damped part: lhd_modes_add_damped */
+    modes.damped_freq_hz[j] = NAN;
+    modes.damping_ratio[j] = NAN;
+    modes.overdamped[j] = 0;
   }
-  status = damped_modes(model, speed_m_s, &modes, diag);
-  if (status) goto fail;
   free(Mcopy);
   free(lambda);
   free(q_full);

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "lhd_constants.h"
+#include "fft_impl.h"
 #include "lhd_error.h"
 
 
@@ -39,37 +40,6 @@ static double uniform01(uint64_t *state) {
 static double normal01(uint64_t *state) {
   double u1 = uniform01(state), u2 = uniform01(state);
   return sqrt(-2.0 * log(u1)) * cos(2.0 * LHD_PI * u2);
-}
-
-/* ---- in-place iterative radix-2 FFT with the +i sign (inverse DFT without 1/N):
- * z_j = sum_k Z_k exp(+2 pi i j k / N). tc, ts: cos/sin(2 pi m / N), m < N/2. */
-static void fft_inverse(double *re, double *im, size_t n, const double *tc, const double *ts) {
-  for (size_t i = 1, j = 0; i < n; i++) {
-    size_t bit = n >> 1;
-    for (; j & bit; bit >>= 1) j ^= bit;
-    j ^= bit;
-    if (i < j) {
-      double t = re[i];
-      re[i] = re[j];
-      re[j] = t;
-      t = im[i];
-      im[i] = im[j];
-      im[j] = t;
-    }
-  }
-  for (size_t len = 2; len <= n; len <<= 1) {
-    size_t half = len >> 1, step = n / len;
-    for (size_t i = 0; i < n; i += len)
-      for (size_t k = 0; k < half; k++) {
-        double wr = tc[k * step], wi = ts[k * step];
-        size_t a = i + k, b = a + half;
-        double xr = re[b] * wr - im[b] * wi, xi = re[b] * wi + im[b] * wr;
-        re[b] = re[a] - xr;
-        im[b] = im[a] - xi;
-        re[a] += xr;
-        im[a] += xi;
-      }
-  }
 }
 
 void lhd_profile_destroy(lhd_profile *profile) {
@@ -133,11 +103,7 @@ int lhd_profile_create(const lhd_road *road, const lhd_vehicle *vehicle, const l
   double *coef = malloc(4 * (K + 1) * sizeof *coef); /* per k: cS re, im, cA re, im */
   p->grid = malloc(4 * N * sizeof *p->grid);
   if (!re || !im || !tc || !ts || !coef || !p->grid) goto done;
-  for (size_t m = 0; m < N / 2; m++) {
-    double a = 2.0 * LHD_PI * (double)m / (double)N;
-    tc[m] = cos(a);
-    ts[m] = sin(a);
-  }
+  lhd_fft_twiddles(N, tc, ts);
   /* Coefficients c_k of exp(+2 pi i n_k s) for S and A: signal = 2 Re sum c_k e^{...}, so
    * E|c_k|^2 = G dn / 2 gives the band variance G dn. Fixed: |c_k| = sqrt(G dn / 2). Draws in a
    * fixed order: phase S, phase A (fixed) or re/im S, re/im A (Gaussian). */
@@ -190,7 +156,7 @@ int lhd_profile_create(const lhd_road *road, const lhd_vehicle *vehicle, const l
       re[N - k] = wr;
       im[N - k] = wi;
     }
-    fft_inverse(re, im, N, tc, ts);
+    lhd_fft_inverse(re, im, N, tc, ts);
     for (size_t j = 0; j < N; j++) {
       p->grid[4 * j + (pass ? 1 : 0)] = re[j];
       p->grid[4 * j + (pass ? 3 : 2)] = im[j];

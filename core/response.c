@@ -138,7 +138,8 @@ static double axis_weighting_power(const axis_weighting *aw, double f) {
 }
 
 #define FREQ_LO_HZ 0.001
-/* The tyre deflection on a w = 2 road falls only as 1/f^2: 4 kHz leaves < 0.02 % of its r.m.s. */
+/* The tyre deflection on a w = 2 road falls only as 1/f^2: 4 kHz leaves < 0.02 % of its r.m.s.,
+ * which the quadrature adds as the power-law tail beyond the grid. */
 #define FREQ_HI_HZ 4000.0
 /* Above this the wheelbase-delay ripple no longer reaches the outputs (seat and tyres respond to
  * each axle separately there), so the grid returns to pure log spacing. */
@@ -211,6 +212,79 @@ static int build_grid(const lhd_vehicle *veh, const lhd_model *model,
   return LHD_OK;
 }
 
+/* The integral over [x0, x2] of the parabola through (x0, y0), (x1, y1), (x2, y2), h0 = x1 - x0,
+ * h1 = x2 - x1: Simpson's rule on an uneven grid. */
+static double simpson_pair(double h0, double h1, double y0, double y1, double y2) {
+  double s = h0 + h1;
+  return s / 6.0 * ((2.0 - h1 / h0) * y0 + s * s / (h0 * h1) * y1 + (2.0 - h0 / h1) * y2);
+}
+
+/* The integral of the same parabola over the last interval [x1, x2] alone. */
+static double simpson_last(double h0, double h1, double y0, double y1, double y2) {
+  return h1 / 6.0 *
+         ((2.0 * h1 + 3.0 * h0) / (h0 + h1) * y2 + (h1 + 3.0 * h0) / h0 * y1 -
+          h1 * h1 / (h0 * (h0 + h1)) * y0);
+}
+
+/* Where the grid's step changes by more than this factor between two intervals (the edge of a
+ * refined band) the parabola through them is not trusted: the trapezoidal rule there. */
+#define SIMPSON_STEP_RATIO_MAX 4.0
+
+/* The quadrature of the frequency path: the integrand G(f) df = G(f) f d(ln f) in x = ln f,
+ * where the log-spaced grid is uniform, by Simpson's rule on pairs of intervals (fourth order:
+ * the delay's cos(2 pi f tau) ripple at 16 points per period is integrated to about 1e-4 of its
+ * amplitude, against 1e-2 by the trapezoidal rule), the trapezoidal rule across a sudden change
+ * of step. Points arrive one at a time: add(q, k, x_k, y_k) for k = 0, 1, ...; finish(q). */
+typedef struct {
+  size_t ny, k;
+  double x[3];
+  double *y[3];             /* [ny] the last three points' integrands (y[2] the newest) */
+  double *sum;              /* [ny] */
+  int pending;              /* intervals since the last pair was integrated (0 or 1) */
+} ln_quadrature;
+
+static void ln_quadrature_add(ln_quadrature *q, double x, const double *y) {
+  double *oldest = q->y[0];
+  q->y[0] = q->y[1];
+  q->y[1] = q->y[2];
+  q->y[2] = oldest;
+  q->x[0] = q->x[1];
+  q->x[1] = q->x[2];
+  q->x[2] = x;
+  memcpy(q->y[2], y, q->ny * sizeof *y);
+  if (q->k++ == 0) return;
+  if (!q->pending) {
+    q->pending = 1;
+    return;
+  }
+  double h0 = q->x[1] - q->x[0], h1 = q->x[2] - q->x[1];
+  int even = h1 <= SIMPSON_STEP_RATIO_MAX * h0 && h0 <= SIMPSON_STEP_RATIO_MAX * h1;
+  for (size_t i = 0; i < q->ny; i++)
+    q->sum[i] += even ? simpson_pair(h0, h1, q->y[0][i], q->y[1][i], q->y[2][i])
+                      : 0.5 * (h0 * (q->y[0][i] + q->y[1][i]) + h1 * (q->y[1][i] + q->y[2][i]));
+  q->pending = 0;
+}
+
+/* The last interval when the intervals were odd in number, and the tail beyond the grid: where
+ * the integrand falls as a power of f there, y ~ f^-a (a tyre load's deflection: G f ~ 1/f),
+ * its rest integrates to y_end / a. */
+static void ln_quadrature_finish(ln_quadrature *q) {
+  if (q->k >= 2)
+    for (size_t i = 0; i < q->ny; i++) {
+      double a = log(q->y[1][i] / q->y[2][i]) / (q->x[2] - q->x[1]);
+      if (q->y[2][i] > 0.0 && q->y[1][i] > 0.0 && a > 0.5 && isfinite(a))
+        q->sum[i] += q->y[2][i] / a;
+    }
+  if (!q->pending) return;
+  double h1 = q->x[2] - q->x[1];
+  double h0 = q->k >= 3 ? q->x[1] - q->x[0] : 0.0;
+  int even = q->k >= 3 && h1 <= SIMPSON_STEP_RATIO_MAX * h0 && h0 <= SIMPSON_STEP_RATIO_MAX * h1;
+  for (size_t i = 0; i < q->ny; i++)
+    q->sum[i] += even ? simpson_last(h0, h1, q->y[0][i], q->y[1][i], q->y[2][i])
+                      : 0.5 * h1 * (q->y[1][i] + q->y[2][i]);
+  q->pending = 0;
+}
+
 static int evaluate_frequency(const lhd_vehicle *veh, const lhd_model *model,
                               const lhd_output *outs, size_t n_out,
                               const lhd_response_input *in, lhd_response_result *res) {
@@ -232,9 +306,10 @@ static int evaluate_frequency(const lhd_vehicle *veh, const lhd_model *model,
     status = build_grid(veh, model, &te, in->speed_m_s, max_delay,
                         in->grid_refine > 0 ? in->grid_refine : 1.0, &grid, &ng);
   double *pw = malloc(ny * te.n_comp * RESPONSE_TRANSFER_BLOCK * sizeof *pw);
-  double *prev = calloc(ny, sizeof *prev), *cur = calloc(ny, sizeof *cur);
-  double *sum = calloc(ny, sizeof *sum);
-  if (!status && (!pw || !prev || !cur || !sum)) status = LHD_ENOMEM;
+  double *cur = calloc(ny, sizeof *cur), *sum = calloc(ny, sizeof *sum);
+  double *last = calloc(3 * ny, sizeof *last);
+  ln_quadrature lq = {ny, 0, {0, 0, 0}, {last, last + ny, last + 2 * ny}, sum, 0};
+  if (!status && (!pw || !cur || !sum || !last)) status = LHD_ENOMEM;
   size_t nk = te.n_comp;
   double *psd = malloc(nk * sizeof *psd);
   if (!status && !psd) status = LHD_ENOMEM;
@@ -246,16 +321,13 @@ static int evaluate_frequency(const lhd_vehicle *veh, const lhd_model *model,
       for (size_t y = 0; y < ny; y++) {
         double c = 0.0;
         for (size_t k = 0; k < nk; k++) c += psd[k] * pw[(y * nk + k) * m + f];
-        cur[y] = y < 3 ? axis_weighting_power(&aw[y], fr) * c : c;
+        /* G(f) df = G(f) f d(ln f) */
+        cur[y] = (y < 3 ? axis_weighting_power(&aw[y], fr) * c : c) * fr;
       }
-      if (k0 + f > 0)
-        for (size_t y = 0; y < ny; y++)
-          sum[y] += 0.5 * (prev[y] + cur[y]) * (fr - grid[k0 + f - 1]);
-      double *t = prev;
-      prev = cur;
-      cur = t;
+      ln_quadrature_add(&lq, log(fr), cur);
     }
   }
+  if (!status) ln_quadrature_finish(&lq);
   if (!status) {
     for (size_t q = 0; q < ny; q++)
       if (!isfinite(sum[q])) status = LHD_ENUMERIC;
@@ -269,8 +341,8 @@ static int evaluate_frequency(const lhd_vehicle *veh, const lhd_model *model,
   lhd_response_transfer_free(&te);
   free(psd);
   free(pw);
-  free(prev);
   free(cur);
+  free(last);
   free(sum);
   free(grid);
   return status;
@@ -512,23 +584,91 @@ typedef struct {
  * [off_in, off_in + n_in_states), and the three weighting filters after them. */
 typedef struct {
   eig_block veh, road, force[LHD_OPERATING_FORCES_MAX], fil[3];
+  int veh_shared;          /* veh is a view of an lhd_response_basis: not freed here */
   size_t n_forces, n_in, off_in, n_in_states;
   input_block in[INPUT_BLOCKS_MAX];
 } block_basis;
 
+/* fil[] are views of the shared filter decompositions (filter_block): not freed here */
 static void block_basis_free(block_basis *bb) {
-  eig_block_free(&bb->veh);
+  if (!bb->veh_shared) eig_block_free(&bb->veh);
   eig_block_free(&bb->road);
   for (size_t f = 0; f < bb->n_forces; f++) eig_block_free(&bb->force[f]);
-  for (size_t a = 0; a < 3; a++) eig_block_free(&bb->fil[a]);
 }
 
+/* A weighting filter's block of the state matrix depends on the weighting alone (its sections'
+ * coefficients; the signal it filters enters below the block), so its eigen-decomposition is
+ * computed once per process, from the first state matrix that has it, and shared read-only by
+ * every later evaluation - the same numbers from the same dgeev, so the results are unchanged. */
+static eig_block filter_cache[LHD_WEIGHTING_COUNT];
+static int filter_cached[LHD_WEIGHTING_COUNT];
+
+/* *out: a view of weighting w's decomposition placed at states [off, off + n) (n 0: none). */
+static int filter_block(const double *A, size_t N, size_t off, size_t n, int w, eig_block *out) {
+  memset(out, 0, sizeof *out);
+  out->off = off;
+  if (!n) return LHD_OK;
+  if (w < 0 || w >= LHD_WEIGHTING_COUNT) return LHD_EINVAL;
+  int status = LHD_OK;
+#pragma omp critical(lhd_response_filter_cache)
+  if (!filter_cached[w]) {
+    status = eig_block_compute(A, N, off, n, &filter_cache[w]);
+    if (status) eig_block_free(&filter_cache[w]);
+    else filter_cached[w] = 1;
+  }
+  if (status) return status;
+  if (filter_cache[w].n != n) return LHD_EINVAL;
+  *out = filter_cache[w];
+  out->off = off;
+  return LHD_OK;
+}
+
+struct lhd_response_basis {
+  eig_block veh;           /* the vehicle block's decomposition, states [0, n_state) */
+};
+
+int lhd_response_basis_compute(const lhd_model *model, double speed_m_s,
+                               lhd_response_basis **out) {
+  if (out) *out = NULL;
+  if (!model || !out) return LHD_EINVAL;
+  lhd_state_space vs;
+  int status = lhd_state_space_build(model, speed_m_s, &vs);
+  if (status) return status;
+  lhd_response_basis *b = calloc(1, sizeof *b);
+  status = b ? eig_block_compute(vs.A, vs.n_state, 0, vs.n_state, &b->veh) : LHD_ENOMEM;
+  lhd_state_space_free(&vs);
+  if (status) lhd_response_basis_free(b);
+  else *out = b;
+  return status;
+}
+
+void lhd_response_basis_free(lhd_response_basis *b) {
+  if (!b) return;
+  eig_block_free(&b->veh);
+  free(b);
+}
+
+int lhd_model_speed_dependent(const lhd_model *model) {
+  for (size_t m = 0; model && m < model->n_series; m++)
+    if (model->series[m].c_speed != 0.0) return 1;
+  return 0;
+}
+
+/* The diagonal blocks' decompositions; the vehicle's from `shared` when it is given (of this
+ * vehicle block: the same numbers as computing it here). */
 static int block_basis_compute(const double *A, size_t N, size_t off_road, size_t nr, size_t G,
-                               size_t nF, const size_t nf[3], block_basis *bb) {
+                               size_t nF, const size_t nf[3], const int wts[3],
+                               const lhd_response_basis *shared, block_basis *bb) {
   memset(bb, 0, sizeof *bb);
   bb->n_forces = nF;
   bb->off_in = off_road;
-  int status = eig_block_compute(A, N, 0, off_road, &bb->veh);
+  int status = LHD_OK;
+  if (shared && shared->veh.n == off_road) {
+    bb->veh = shared->veh;
+    bb->veh_shared = 1;
+  } else {
+    status = eig_block_compute(A, N, 0, off_road, &bb->veh);
+  }
   if (!status) status = eig_block_compute(A, N, off_road, G ? nr : 0, &bb->road);
   size_t off = off_road;
   for (size_t g = 0; g < G; g++, off += nr) bb->in[bb->n_in++] = (input_block){off, nr, &bb->road};
@@ -538,7 +678,7 @@ static int block_basis_compute(const double *A, size_t N, size_t off_road, size_
   }
   bb->n_in_states = off - off_road;
   for (size_t a = 0; a < 3 && !status; a++) {
-    status = eig_block_compute(A, N, off, nf[a], &bb->fil[a]);
+    status = filter_block(A, N, off, nf[a], wts[a], &bb->fil[a]);
     off += nf[a];
   }
   return status;
@@ -735,50 +875,65 @@ static double basis_condition(size_t N, const double complex *V, const double co
  * 2e-4 at 1e6; the bundled models are at 1e4). An exactly critically damped mode exceeds it. */
 #define COV_COND_MAX 1e6
 
-static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
-                               const lhd_output *outs, size_t n_out,
-                               const lhd_response_input *in, lhd_response_result *res) {
+/* The covariance path's linear system: vehicle, inputs and weighting filters as one state space
+ * z' = A z + B w driven by unit white noises w, and the output rows y = Cy z (three weighted
+ * seat accelerations, then the constraint outputs). */
+typedef struct {
   contact_set cs;
-  int status = contacts_build(veh, model, in->speed_m_s, &cs);
-  if (status) return status;
   lhd_road_filter rf;
-  status = lhd_road_filter_build(in->road, in->speed_m_s, cs.two_tracks, &rf);
+  size_t N, nn, ny, ns, nr, G, nF, off_road, off_force, off_fil;
+  size_t nf[3];
+  const int *wts;
+  state_space ss;   /* A [N x N], B [N x nn] */
+  double *Cy;       /* [ny x N] */
+  double *acc_rows; /* [3 x N] the seat accelerations driving the weighting filters */
+  double *drive;    /* [N] the gain of a filter's input in each of its states */
+} cov_system;
+
+static void cov_system_free(cov_system *sy) {
+  free(sy->ss.A);
+  free(sy->ss.B);
+  free(sy->Cy);
+  free(sy->acc_rows);
+  free(sy->drive);
+  memset(sy, 0, sizeof *sy);
+}
+
+static int cov_system_build(const lhd_vehicle *veh, const lhd_model *model,
+                            const lhd_output *outs, size_t n_out, const lhd_response_input *in,
+                            cov_system *sy) {
+  memset(sy, 0, sizeof *sy);
+  contact_set *cs = &sy->cs;
+  int status = contacts_build(veh, model, in->speed_m_s, cs);
+  if (status) return status;
+  lhd_road_filter *rf = &sy->rf;
+  status = lhd_road_filter_build(in->road, in->speed_m_s, cs->two_tracks, rf);
   if (status) return status;
   lhd_state_space vs;
   status = lhd_state_space_build(model, in->speed_m_s, &vs);
   if (status) return status;
-  size_t n = model->n, nr = rf.n, G = cs.n_groups, nc = cs.n, nF = model->n_forces;
+  size_t n = model->n, nr = rf->n, G = cs->n_groups, nc = cs->n, nF = model->n_forces;
   size_t ns = vs.n_state, ov = vs.n_pos;
-  size_t nf[3], nfil = 0;
-  const int *wts = axis_weightings(in);
+  size_t *nf = sy->nf, nfil = 0;
+  const int *wts = sy->wts = axis_weightings(in);
   for (size_t a = 0; a < 3; a++) nfil += nf[a] = weighting_states(wts[a]);
   /* states: the model's, the road groups' filters, two per operating force's filter, the
    * weighting filters */
   size_t N = ns + G * nr + 2 * nF + nfil, nn = 2 * G + nF, ny = 3 + n_out;
   size_t off_road = ns, off_force = ns + G * nr, off_fil = off_force + 2 * nF;
+  sy->N = N, sy->nn = nn, sy->ny = ny, sy->ns = ns, sy->nr = nr, sy->G = G, sy->nF = nF;
+  sy->off_road = off_road, sy->off_force = off_force, sy->off_fil = off_fil;
 
   state_space ss = {N, nn, calloc(N * N, sizeof(double)), calloc(N * nn, sizeof(double))};
+  sy->ss = ss;
   double *U = calloc(nc * N, sizeof *U), *Ud = calloc(nc * N, sizeof *Ud);
   double *Udn = calloc(nc * nn, sizeof *Udn);
-  double *Cy = calloc(ny * N, sizeof *Cy), *prow = malloc(N * sizeof *prow);
+  double *Cy = sy->Cy = calloc(ny * N, sizeof *Cy), *prow = malloc(N * sizeof *prow);
   signal acc = {calloc(N, sizeof(double)), calloc(nn, sizeof(double))};
-  double complex *V = calloc(N * N, sizeof *V), *lam = malloc(N * sizeof *lam);
-  double *acc_rows = malloc(3 * N * sizeof *acc_rows), *drive = calloc(N, sizeof *drive);
-  /* L, R of P~ = K o (L R^H): 2 columns per group and 4 per delayed pair of groups, plus one
-   * per force */
-  size_t ncol = 2 * G * G + nF;
-  double complex *L = malloc(N * ncol * sizeof *L), *R = malloc(N * ncol * sizeof *R);
-  double *colnorm = malloc(N * sizeof *colnorm);
-  double complex *Bz = malloc(N * nn * sizeof *Bz);
-  double complex *Bt = malloc(N * nn * sizeof *Bt), *Ct = malloc(ny * N * sizeof *Ct);
-  double complex *X = calloc(N * N, sizeof *X); /* V^-1 */
-  double complex *Tm = malloc(ny * N * sizeof *Tm), *expd = malloc(N * sizeof *expd);
-  double *absC = malloc(ny * N * sizeof *absC);
-  double *absT = malloc(ny * N * sizeof *absT);
-  double *var = malloc(ny * sizeof *var), *mag = malloc(ny * sizeof *mag);
-  if (!ss.A || !ss.B || !U || !Ud || !Udn || !Cy || !prow || !acc.row || !acc.noise || !V ||
-      !lam || !acc_rows || !drive || !L || !R || !colnorm || !Bz || !Bt || !Ct || !X || !Tm ||
-      !expd || !absC || !absT || !var || !mag) {
+  double *acc_rows = sy->acc_rows = malloc(3 * N * sizeof *acc_rows);
+  double *drive = sy->drive = calloc(N, sizeof *drive);
+  if (!ss.A || !ss.B || !U || !Ud || !Udn || !Cy || !prow || !acc.row || !acc.noise ||
+      !acc_rows || !drive) {
     status = LHD_ENOMEM;
     goto done;
   }
@@ -801,20 +956,20 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
   for (size_t g = 0; g < G; g++) {
     size_t o = off_road + g * nr;
     for (size_t j = 0; j < nr; j++) {
-      for (size_t i = 0; i < nr; i++) ss.A[o + i + N * (o + j)] = rf.A[i + nr * j];
+      for (size_t i = 0; i < nr; i++) ss.A[o + i + N * (o + j)] = rf->A[i + nr * j];
     }
     for (size_t k = 0; k < 2; k++)
-      for (size_t i = 0; i < nr; i++) ss.B[o + i + N * (2 * g + k)] = rf.B[i + nr * k];
+      for (size_t i = 0; i < nr; i++) ss.B[o + i + N * (2 * g + k)] = rf->B[i + nr * k];
   }
   for (size_t p = 0; p < nc; p++) {
-    size_t g = cs.group_of[p], o = off_road + g * nr;
+    size_t g = cs->group_of[p], o = off_road + g * nr;
     for (size_t i = 0; i < nr; i++) {
-      double c = cs.w[p][0] * rf.cS[i] + cs.w[p][1] * rf.cA[i];
+      double c = cs->w[p][0] * rf->cS[i] + cs->w[p][1] * rf->cA[i];
       if (c == 0.0) continue;
       U[p + nc * (o + i)] += c;
       /* d/dt of c^T x = c^T (A x + B w) */
-      for (size_t j = 0; j < nr; j++) Ud[p + nc * (o + j)] += c * rf.A[i + nr * j];
-      for (size_t k = 0; k < 2; k++) Udn[p + nc * (2 * g + k)] += c * rf.B[i + nr * k];
+      for (size_t j = 0; j < nr; j++) Ud[p + nc * (o + j)] += c * rf->A[i + nr * j];
+      for (size_t k = 0; k < 2; k++) Udn[p + nc * (2 * g + k)] += c * rf->B[i + nr * k];
     }
   }
   /* the road drives the model through B_road u + B_rate u' */
@@ -863,17 +1018,393 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
     for (size_t st = 0; st < ns; st++) Cy[y + ny * st] += scale * prow[st];
   }
 
+done:
+  lhd_state_space_free(&vs);
+  free(U);
+  free(Ud);
+  free(Udn);
+  free(prow);
+  free(acc.row);
+  free(acc.noise);
+  if (status) cov_system_free(sy);
+  return status;
+}
+
+/* The derivatives of a scenario's variances, in the eigenbasis of its state matrix (A V = V L,
+ * Ui = V^-1). In that fixed basis a perturbation dA of A is L + E, E = Ui dA V, the noise
+ * inputs b = Ui B move by Ui dB and the output rows c = Cy V by dCy V. Every part of the
+ * covariance P~ = sum_g X_gg + sum_{delayed pairs} (D X_gh + (D X_gh)^H) then moves as
+ *   dX = K o (E X + X E^H + db_g b_h^H + b_g db_h^H)   (the same Lyapunov kernel K),
+ *   dD = Phi o E, Phi_ij = (e^{l_i d} - e^{l_j d}) / (l_i - l_j)   (divided differences of the
+ *        exponential; d e^{l d} / dl where l_i = l_j),
+ * and the variance c P~ c^H by c dP~ c^H + 2 Re(dc P~ c^H). E of a parameter has a small rank
+ * (a spring or damper of one connection: one per connection and direction), so with
+ * E = sum_r alpha_r beta_r^T each term is a bilinear form u^T K v or u^T Phi v: O(N^2) per
+ * rank, output and term instead of products of N x N matrices. */
+
+/* Rank factors of a real N x N matrix dA: dA = sum_r a_r b_r^T (r < *rank), a and b [N x N]
+ * column r; singular values below 1e-10 of the largest are rounding of the difference and are
+ * dropped. Errors: LHD_ENOMEM, LHD_ELAPACK. */
+static int low_rank(const double *dA, size_t N, double *a, double *b, size_t *rank) {
+  *rank = 0;
+  size_t *rows = malloc(2 * N * sizeof *rows), *cols = rows + N, nr = 0, nc = 0;
+  if (!rows) return LHD_ENOMEM;
+  for (size_t i = 0; i < N; i++) {
+    int row = 0, col = 0;
+    for (size_t j = 0; j < N; j++) {
+      row |= dA[i + N * j] != 0.0;
+      col |= dA[j + N * i] != 0.0;
+    }
+    if (row) rows[nr++] = i;
+    if (col) cols[nc++] = i;
+  }
+  if (!nr || !nc) {
+    free(rows);
+    return LHD_OK;
+  }
+  size_t k = nr < nc ? nr : nc;
+  double *m = malloc((nr * nc + nr * k + k * nc + k) * sizeof *m);
+  if (!m) {
+    free(rows);
+    return LHD_ENOMEM;
+  }
+  double *u = m + nr * nc, *vt = u + nr * k, *sv = vt + k * nc;
+  for (size_t j = 0; j < nc; j++)
+    for (size_t i = 0; i < nr; i++) m[i + nr * j] = dA[rows[i] + N * cols[j]];
+  int status = LAPACKE_dgesdd(LAPACK_COL_MAJOR, 'S', (lapack_int)nr, (lapack_int)nc, m,
+                              (lapack_int)nr, sv, u, (lapack_int)nr, vt, (lapack_int)k)
+                   ? LHD_ELAPACK
+                   : LHD_OK;
+  for (size_t r = 0; !status && r < k && sv[r] > 1e-10 * sv[0]; r++, (*rank)++) {
+    memset(a + N * r, 0, N * sizeof *a);
+    memset(b + N * r, 0, N * sizeof *b);
+    for (size_t i = 0; i < nr; i++) a[rows[i] + N * r] = sv[r] * u[i + nr * r];
+    for (size_t j = 0; j < nc; j++) b[cols[j] + N * r] = vt[r + k * j];
+  }
+  free(m);
+  free(rows);
+  return status;
+}
+
+/* The divided difference (e^{a d} - e^{b d}) / (a - b) from ea = e^{a d}, eb = e^{b d}; near
+ * a = b, where it cancels, ea d (e^x - 1) / x with x = (b - a) d by its series. */
+static double complex exp_divided_difference(double complex a, double complex b, double d,
+                                             double complex ea, double complex eb) {
+  double complex x = (b - a) * d;
+  if (cabs(x) < 1e-4) return ea * d * (1.0 + x / 2.0 + x * x / 6.0);
+  return (ea - eb) / (a - b);
+}
+
+/* sum_i u_i w_i */
+static double complex zdot(size_t N, const double complex *u, const double complex *w) {
+  double complex s = 0.0;
+  for (size_t i = 0; i < N; i++) s += u[i] * w[i];
+  return s;
+}
+
+/* Express a perturbed system (built on `model`) in the position coordinates of the reference
+ * model `ref`: where the stiffness matrix is singular (rolling tyres) the position states are
+ * an eigenbasis of its range, which turns with every change of a stiffness, so the perturbed
+ * system's states differ from the reference's by p_ref = R p, R = P_ref^T P (orthogonal: both
+ * span the same range). A -> T A T^T, B -> T B, Cy -> Cy T^T with T = R on the positions.
+ * Errors: LHD_EINVAL (another number of positions), LHD_ENOMEM. */
+static int align_positions(cov_system *sy, const lhd_model *model, const lhd_model *ref) {
+  size_t n = model->n, np = model->n_pos, N = sy->N, nn = sy->nn, ny = sy->ny;
+  if (ref->n != n || ref->n_pos != np) return LHD_EINVAL;
+  int same = 1;
+  for (size_t i = 0; i < n * np && same; i++) same = model->pos_basis[i] == ref->pos_basis[i];
+  if (same || !np) return LHD_OK;
+  double *R = malloc((np * np + np * (N > ny ? N : ny)) * sizeof *R), *T = R + np * np;
+  if (!R) return LHD_ENOMEM;
+  cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, (int)np, (int)np, (int)n, 1.0,
+              ref->pos_basis, (int)n, model->pos_basis, (int)n, 0.0, R, (int)np);
+  /* rows: A[0:np, :] = R A[0:np, :], B likewise; columns: A[:, 0:np] R^T, Cy[:, 0:np] R^T */
+  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)np, (int)N, (int)np, 1.0, R,
+              (int)np, sy->ss.A, (int)N, 0.0, T, (int)np);
+  for (size_t j = 0; j < N; j++)
+    for (size_t i = 0; i < np; i++) sy->ss.A[i + N * j] = T[i + np * j];
+  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)np, (int)nn, (int)np, 1.0, R,
+              (int)np, sy->ss.B, (int)N, 0.0, T, (int)np);
+  for (size_t j = 0; j < nn; j++)
+    for (size_t i = 0; i < np; i++) sy->ss.B[i + N * j] = T[i + np * j];
+  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)N, (int)np, (int)np, 1.0, sy->ss.A,
+              (int)N, R, (int)np, 0.0, T, (int)N);
+  memcpy(sy->ss.A, T, N * np * sizeof *T);
+  cblas_dgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)ny, (int)np, (int)np, 1.0, sy->Cy,
+              (int)ny, R, (int)np, 0.0, T, (int)ny);
+  memcpy(sy->Cy, T, ny * np * sizeof *T);
+  free(R);
+  return LHD_OK;
+}
+
+/* What the tangent needs of a solved scenario. */
+typedef struct {
+  const cov_system *sy;
+  const lhd_model *model;
+  const double complex *lam, *V, *Ui, *Bt, *Ct; /* [N], [N x N] x 2, [N x nn], [ny x N] */
+  const double *var;                            /* [ny] */
+} cov_solution;
+
+/* d rms / d theta of the outputs `need` marks (NULL: all; the others get 0) for each
+ * parameter: d_rms[p * ny + y]. Errors: LHD_ENOMEM, LHD_EINVAL (a perturbed model of another
+ * size), LHD_ELAPACK, and those of building the perturbed systems. */
+static int covariance_tangent(const cov_solution *so, const lhd_output *outs, size_t n_out,
+                              const lhd_response_input *in, const lhd_response_param *params,
+                              size_t n_params, const unsigned char *need, double *d_rms) {
+  const cov_system *sy = so->sy;
+  size_t N = sy->N, nn = sy->nn, ny = sy->ny, G = sy->G, NN = N * N;
+  const double complex *lam = so->lam, *V = so->V, *Ui = so->Ui, *Bt = so->Bt, *Ct = so->Ct;
+  const double complex one = 1.0, zero = 0.0;
+  memset(d_rms, 0, n_params * ny * sizeof *d_rms);
+  /* the delayed pairs of groups */
+  size_t np = 0, pg[LHD_MODEL_ROAD_CONTACTS_MAX * LHD_MODEL_ROAD_CONTACTS_MAX];
+  size_t ph[LHD_MODEL_ROAD_CONTACTS_MAX * LHD_MODEL_ROAD_CONTACTS_MAX];
+  for (size_t g = 0; g < G; g++)
+    for (size_t h = 0; h < G; h++)
+      if (sy->cs.group_delay_s[h] - sy->cs.group_delay_s[g] > 0.0) {
+        pg[np] = g;
+        ph[np++] = h;
+      }
+  size_t *yl = malloc(ny * sizeof *yl), nyl = 0; /* the outputs asked for */
+  for (size_t y = 0; yl && y < ny; y++)
+    if (!need || need[y]) yl[nyl++] = y;
+  /* workspace */
+  size_t nv = nyl * (1 + 2 * np); /* vectors per rank through K */
+  size_t total = NN * (2 + 2 * np) /* K, S, X and Phi per pair */ + N * np /* e per pair */ +
+                 N * nyl * (1 + np) /* c, w per pair */ + 2 * N * nv /* K-form vectors */ +
+                 2 * N * nyl * np /* Phi-form vectors */ + N * nv /* products */ + 5 * N;
+  double complex *wsp = malloc(total * sizeof *wsp);
+  double *psi = malloc(N * nyl * sizeof *psi), *dvar = malloc(nyl * sizeof *dvar);
+  double *dA = malloc(NN * sizeof *dA), *ra = malloc(2 * NN * sizeof *ra), *rb = ra + NN;
+  double *dB = malloc(N * nn * sizeof *dB), *dC = malloc(ny * N * sizeof *dC);
+  int status = yl && wsp && psi && dvar && dA && ra && dB && dC ? LHD_OK : LHD_ENOMEM;
+  if (status) goto done;
+  double complex *K = wsp, *S = K + NN, *X = S + NN, *Phi = X + NN * np, *E = Phi + NN * np;
+  double complex *C = E + N * np, *W = C + N * nyl, *Lv = W + N * nyl * np, *Rv = Lv + N * nv;
+  double complex *PL = Rv + N * nv, *PR = PL + N * nyl * np, *al = PR + N * nyl * np;
+  double complex *be = al + N, *t1 = be + N, *t2 = t1 + N, *db = t2 + N, *KRv = db + N;
+  for (size_t j = 0; j < N; j++)
+    for (size_t i = 0; i < N; i++) K[i + N * j] = -1.0 / (lam[i] + conj(lam[j]));
+  /* S = K o (b b^H) over every noise; X_pair = K o (b_g b_h^H) over the pair's two noises */
+  cblas_zgemm(CblasColMajor, CblasNoTrans, CblasConjTrans, (int)N, (int)N, (int)nn, &one, Bt,
+              (int)N, Bt, (int)N, &zero, S, (int)N);
+  for (size_t i = 0; i < NN; i++) S[i] *= K[i];
+  for (size_t q = 0; q < np; q++) {
+    double complex *Xq = X + NN * q, *Pq = Phi + NN * q, *e = E + N * q;
+    double delta = sy->cs.group_delay_s[ph[q]] - sy->cs.group_delay_s[pg[q]];
+    cblas_zgemm(CblasColMajor, CblasNoTrans, CblasConjTrans, (int)N, (int)N, 2, &one,
+                Bt + N * 2 * pg[q], (int)N, Bt + N * 2 * ph[q], (int)N, &zero, Xq, (int)N);
+    for (size_t i = 0; i < NN; i++) Xq[i] *= K[i];
+    for (size_t i = 0; i < N; i++) e[i] = cexp(lam[i] * delta);
+    for (size_t j = 0; j < N; j++)
+      for (size_t i = 0; i < N; i++)
+        Pq[i + N * j] = exp_divided_difference(lam[i], lam[j], delta, e[i], e[j]);
+  }
+  /* per output: its row c, w = X c^H per pair, psi = Re V P~ c^H */
+  for (size_t l = 0; l < nyl; l++) {
+    double complex *c = C + N * l;
+    for (size_t j = 0; j < N; j++) c[j] = Ct[yl[l] + ny * j];
+    for (size_t j = 0; j < N; j++) t1[j] = conj(c[j]);
+    cblas_zgemv(CblasColMajor, CblasNoTrans, (int)N, (int)N, &one, S, (int)N, t1, 1, &zero, t2,
+                1);
+    for (size_t q = 0; q < np; q++) {
+      const double complex *Xq = X + NN * q, *e = E + N * q;
+      double complex *w = W + N * (l + nyl * q);
+      cblas_zgemv(CblasColMajor, CblasNoTrans, (int)N, (int)N, &one, Xq, (int)N, t1, 1, &zero, w,
+                  1);
+      /* (D X + X^H D^H) c^H */
+      for (size_t i = 0; i < N; i++) t2[i] += e[i] * w[i];
+      for (size_t i = 0; i < N; i++) db[i] = conj(e[i]) * t1[i];
+      cblas_zgemv(CblasColMajor, CblasConjTrans, (int)N, (int)N, &one, Xq, (int)N, db, 1, &one,
+                  t2, 1);
+    }
+    cblas_zgemv(CblasColMajor, CblasNoTrans, (int)N, (int)N, &one, V, (int)N, t2, 1, &zero, t1,
+                1);
+    for (size_t i = 0; i < N; i++) psi[i + N * l] = creal(t1[i]);
+  }
+  for (size_t p = 0; p < n_params && !status; p++) {
+    const lhd_response_param *pa = &params[p];
+    cov_system lo, hi;
+    status = cov_system_build(pa->vehicle_lo, pa->model_lo, outs, n_out, in, &lo);
+    if (!status) {
+      status = cov_system_build(pa->vehicle_hi, pa->model_hi, outs, n_out, in, &hi);
+      if (status) cov_system_free(&lo);
+    }
+    if (status) break;
+    if (lo.N != N || hi.N != N || lo.nn != nn || hi.nn != nn || !(pa->span != 0.0))
+      status = LHD_EINVAL;
+    if (!status) status = align_positions(&lo, pa->model_lo, so->model);
+    if (!status) status = align_positions(&hi, pa->model_hi, so->model);
+    for (size_t i = 0; !status && i < NN; i++) dA[i] = (hi.ss.A[i] - lo.ss.A[i]) / pa->span;
+    for (size_t i = 0; !status && i < N * nn; i++) dB[i] = (hi.ss.B[i] - lo.ss.B[i]) / pa->span;
+    for (size_t i = 0; !status && i < ny * N; i++) dC[i] = (hi.Cy[i] - lo.Cy[i]) / pa->span;
+    cov_system_free(&lo);
+    cov_system_free(&hi);
+    size_t rank = 0;
+    if (!status) status = low_rank(dA, N, ra, rb, &rank);
+    if (status) break;
+    for (size_t l = 0; l < nyl; l++) { /* 2 Re(dc P~ c^H), dc = dCy V */
+      double s = 0.0;
+      for (size_t j = 0; j < N; j++) s += dC[yl[l] + ny * j] * psi[j + N * l];
+      dvar[l] = 2.0 * s;
+    }
+    for (size_t r = 0; r < rank; r++) {
+      const double *a = ra + N * r, *b = rb + N * r;
+      for (size_t i = 0; i < N; i++) { /* alpha = Ui a, beta = V^T b */
+        double complex sa = 0.0, sb = 0.0;
+        for (size_t k = 0; k < N; k++) {
+          sa += Ui[i + N * k] * a[k];
+          sb += V[k + N * i] * b[k];
+        }
+        al[i] = sa;
+        be[i] = sb;
+      }
+      /* K-form vectors: right ones in Rv, left ones in Lv; x = S^T beta (then per pair
+       * x = X^T beta, xb = X conj(beta)) */
+      cblas_zgemv(CblasColMajor, CblasTrans, (int)N, (int)N, &one, S, (int)N, be, 1, &zero, t1,
+                  1);
+      for (size_t l = 0; l < nyl; l++) {
+        const double complex *c = C + N * l;
+        for (size_t i = 0; i < N; i++) {
+          Lv[i + N * l] = c[i] * al[i];
+          Rv[i + N * l] = conj(c[i]) * t1[i];
+        }
+      }
+      for (size_t q = 0; q < np; q++) {
+        const double complex *Xq = X + NN * q, *e = E + N * q;
+        cblas_zgemv(CblasColMajor, CblasTrans, (int)N, (int)N, &one, Xq, (int)N, be, 1, &zero,
+                    t1, 1);
+        for (size_t i = 0; i < N; i++) db[i] = conj(be[i]);
+        cblas_zgemv(CblasColMajor, CblasNoTrans, (int)N, (int)N, &one, Xq, (int)N, db, 1, &zero,
+                    t2, 1);
+        for (size_t l = 0; l < nyl; l++) {
+          const double complex *c = C + N * l, *w = W + N * (l + nyl * q);
+          double complex *L3 = Lv + N * (nyl * (1 + 2 * q) + l), *R3 = Rv + (L3 - Lv);
+          double complex *L4 = L3 + N * nyl, *R4 = R3 + N * nyl;
+          double complex *L2 = PL + N * (l + nyl * q), *R2 = PR + N * (l + nyl * q);
+          for (size_t i = 0; i < N; i++) {
+            L3[i] = c[i] * e[i] * al[i];
+            R3[i] = conj(c[i]) * t1[i];
+            L4[i] = c[i] * e[i] * t2[i];
+            R4[i] = conj(al[i]) * conj(c[i]);
+            L2[i] = c[i] * al[i];
+            R2[i] = be[i] * w[i];
+          }
+        }
+      }
+      /* the K forms Lv^T K Rv column by column, then the Phi forms pair by pair */
+      cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)N, (int)nv, (int)N, &one, K,
+                  (int)N, Rv, (int)N, &zero, KRv, (int)N);
+      for (size_t v = 0; v < nv; v++)
+        dvar[v % nyl] += 2.0 * creal(zdot(N, Lv + N * v, KRv + N * v));
+      for (size_t q = 0; q < np; q++) {
+        cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)N, (int)nyl, (int)N, &one,
+                    Phi + NN * q, (int)N, PR + N * nyl * q, (int)N, &zero, KRv, (int)N);
+        for (size_t l = 0; l < nyl; l++)
+          dvar[l] += 2.0 * creal(zdot(N, PL + N * (l + nyl * q), KRv + N * l));
+      }
+    }
+    /* the noises' inputs: b = Ui B moves by Ui dB */
+    for (size_t k = 0; k < nn; k++) {
+      int moves = 0;
+      for (size_t i = 0; i < N; i++) moves |= dB[i + N * k] != 0.0;
+      if (!moves) continue;
+      for (size_t i = 0; i < N; i++) {
+        double complex sum = 0.0;
+        for (size_t j = 0; j < N; j++) sum += Ui[i + N * j] * dB[j + N * k];
+        db[i] = sum;
+      }
+      const double complex *bk = Bt + N * k;
+      for (size_t l = 0; l < nyl; l++) {
+        const double complex *c = C + N * l;
+        for (size_t i = 0; i < N; i++) t2[i] = conj(c[i]) * conj(bk[i]);
+        cblas_zgemv(CblasColMajor, CblasNoTrans, (int)N, (int)N, &one, K, (int)N, t2, 1, &zero,
+                    t1, 1);
+        for (size_t i = 0; i < N; i++) t2[i] = c[i] * db[i];
+        dvar[l] += 2.0 * creal(zdot(N, t2, t1));
+        for (size_t q = 0; q < np; q++) {
+          const double complex *e = E + N * q;
+          size_t g = pg[q], h = ph[q];
+          if (k / 2 == g && k < 2 * G) { /* D (K o (db b_h^H)) */
+            const double complex *bh = Bt + N * (2 * h + k % 2);
+            for (size_t i = 0; i < N; i++) t2[i] = conj(c[i]) * conj(bh[i]);
+            cblas_zgemv(CblasColMajor, CblasNoTrans, (int)N, (int)N, &one, K, (int)N, t2, 1,
+                        &zero, t1, 1);
+            for (size_t i = 0; i < N; i++) t2[i] = c[i] * e[i] * db[i];
+            dvar[l] += 2.0 * creal(zdot(N, t2, t1));
+          }
+          if (k / 2 == h && k < 2 * G) { /* D (K o (b_g db^H)) */
+            const double complex *bg = Bt + N * (2 * g + k % 2);
+            for (size_t i = 0; i < N; i++) t2[i] = conj(c[i]) * conj(db[i]);
+            cblas_zgemv(CblasColMajor, CblasNoTrans, (int)N, (int)N, &one, K, (int)N, t2, 1,
+                        &zero, t1, 1);
+            for (size_t i = 0; i < N; i++) t2[i] = c[i] * e[i] * bg[i];
+            dvar[l] += 2.0 * creal(zdot(N, t2, t1));
+          }
+        }
+      }
+    }
+    for (size_t l = 0; l < nyl; l++) {
+      double rms = sqrt(fmax(so->var[yl[l]], 0.0));
+      d_rms[p * ny + yl[l]] = rms > 0.0 ? dvar[l] / (2.0 * rms) : 0.0;
+    }
+  }
+done:
+  free(yl);
+  free(wsp);
+  free(psi);
+  free(dvar);
+  free(dA);
+  free(ra);
+  free(dB);
+  free(dC);
+  return status;
+}
+
+/* The covariance path; with `params` (n_params > 0) also d_rms, the derivatives of the outputs
+ * `need` marks (covariance_tangent). */
+static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
+                               const lhd_output *outs, size_t n_out,
+                               const lhd_response_input *in, const lhd_response_param *params,
+                               size_t n_params, const unsigned char *need,
+                               lhd_response_result *res, double *d_rms) {
+  cov_system sy;
+  int status = cov_system_build(veh, model, outs, n_out, in, &sy);
+  if (status) return status;
+  size_t N = sy.N, nn = sy.nn, ny = sy.ny, G = sy.G, nF = sy.nF;
+  const contact_set *cs = &sy.cs;
+  double complex *V = calloc(N * N, sizeof *V), *lam = malloc(N * sizeof *lam);
+  /* L, R of P~ = K o (L R^H): 2 columns per group and 4 per delayed pair of groups, plus one
+   * per force */
+  size_t ncol = 2 * G * G + nF;
+  double complex *L = malloc(N * ncol * sizeof *L), *R = malloc(N * ncol * sizeof *R);
+  double *colnorm = malloc(N * sizeof *colnorm);
+  double complex *Bz = malloc(N * nn * sizeof *Bz);
+  double complex *Bt = malloc(N * nn * sizeof *Bt), *Ct = malloc(ny * N * sizeof *Ct);
+  double complex *X = calloc(N * N, sizeof *X); /* V^-1 */
+  double complex *P = malloc(N * N * sizeof *P);
+  double *absP = malloc(N * N * sizeof *absP);
+  double complex *Tm = malloc(ny * N * sizeof *Tm), *expd = malloc(N * sizeof *expd);
+  double *absC = malloc(ny * N * sizeof *absC);
+  double *absT = malloc(ny * N * sizeof *absT);
+  double *var = malloc(ny * sizeof *var), *mag = malloc(ny * sizeof *mag);
+  if (!V || !lam || !L || !R || !colnorm || !Bz || !Bt || !Ct || !X || !P || !absP || !Tm ||
+      !expd || !absC || !absT || !var || !mag) {
+    status = LHD_ENOMEM;
+    goto done;
+  }
   /* eigenbasis of A and its inverse, block by block */
   block_basis bb;
-  status = block_basis_compute(ss.A, N, off_road, nr, G, nF, nf, &bb);
-  if (!status) status = assemble_eigenbasis(ss.A, N, &bb, acc_rows, drive, V, lam);
+  status = block_basis_compute(sy.ss.A, N, sy.off_road, sy.nr, G, nF, sy.nf, sy.wts, in->basis,
+                               &bb);
+  if (!status) status = assemble_eigenbasis(sy.ss.A, N, &bb, sy.acc_rows, sy.drive, V, lam);
   if (!status) status = invert_eigenbasis(N, &bb, V, X);
   block_basis_free(&bb);
   double cond = status ? 0.0 : basis_condition(N, V, X, colnorm);
   if (!status && !(cond <= BLOCK_COND_MAX)) {
     /* near-defective A: one dgeev of the whole matrix amplifies the rounding less */
     eig_block whole;
-    status = eig_block_compute(ss.A, N, 0, N, &whole);
+    status = eig_block_compute(sy.ss.A, N, 0, N, &whole);
     if (!status) {
       memcpy(V, whole.W, N * N * sizeof *V);
       memcpy(X, whole.Winv, N * N * sizeof *X);
@@ -889,16 +1420,13 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
     goto done;
   }
   /* C~ = Cy V, B~ = V^-1 B (Cy and B are real: through complex copies) */
-  for (size_t i = 0; i < ny * N; i++) Tm[i] = Cy[i];
+  for (size_t i = 0; i < ny * N; i++) Tm[i] = sy.Cy[i];
   const double complex one = 1.0, zero = 0.0;
   cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)ny, (int)N, (int)N, &one, Tm,
               (int)ny, V, (int)N, &zero, Ct, (int)ny);
-  for (size_t i = 0; i < N * nn; i++) Bz[i] = ss.B[i];
+  for (size_t i = 0; i < N * nn; i++) Bz[i] = sy.ss.B[i];
   cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)N, (int)nn, (int)N, &one, X,
               (int)N, Bz, (int)N, &zero, Bt, (int)N);
-  /* P~ and |P~| take the storage of V and V^-1, no longer needed */
-  double complex *P = V;
-  double *absP = (double *)X;
   /* P~ = sum_g X_gg + sum_{tau_h > tau_g} (E X_gh + (E X_gh)^H), E = diag(e^{l_i (tau_h - tau_g)}),
    * X_gh = -[(B~_g B~_h^H)_ij / (l_i + conj l_j)]. With the kernel K_ij = -1 / (l_i + conj l_j)
    * factored out (conj K_ji = K_ij), P~ = K o (L R^H): L = [B~_g ... | E B~_g | B~_h ...],
@@ -915,7 +1443,7 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
   }
   for (size_t g = 0; g < G; g++)
     for (size_t h = 0; h < G; h++) {
-      double delta = cs.group_delay_s[h] - cs.group_delay_s[g];
+      double delta = cs->group_delay_s[h] - cs->group_delay_s[g];
       if (!(delta > 0.0)) continue;
       for (size_t i = 0; i < N; i++) expd[i] = cexp(lam[i] * delta);
       for (size_t k = 0; k < 2; k++, nl += 2) {
@@ -961,21 +1489,14 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
       for (size_t o = 0; o < n_out; o++) res->output_rms[o] = sqrt(fmax(var[3 + o], 0.0));
     res->grid_points = 0;
   }
+  if (!status && n_params) {
+    cov_solution so = {&sy, model, lam, V, X, Bt, Ct, var};
+    status = covariance_tangent(&so, outs, n_out, in, params, n_params, need, d_rms);
+  }
 done:
-  lhd_state_space_free(&vs);
-  free(ss.A);
-  free(ss.B);
-  free(U);
-  free(Ud);
-  free(Udn);
-  free(Cy);
-  free(prow);
-  free(acc.row);
-  free(acc.noise);
+  cov_system_free(&sy);
   free(V);
   free(lam);
-  free(acc_rows);
-  free(drive);
   free(L);
   free(R);
   free(colnorm);
@@ -983,6 +1504,8 @@ done:
   free(Bt);
   free(Ct);
   free(X);
+  free(P);
+  free(absP);
   free(Tm);
   free(expd);
   free(absC);
@@ -1001,10 +1524,23 @@ int lhd_response_evaluate(const lhd_vehicle *vehicle, const lhd_model *model,
     return LHD_EINVAL;
   if (method == LHD_RESPONSE_FREQUENCY)
     return evaluate_frequency(vehicle, model, outputs, n_outputs, input, result);
-  int status = evaluate_covariance(vehicle, model, outputs, n_outputs, input, result);
+  int status =
+      evaluate_covariance(vehicle, model, outputs, n_outputs, input, NULL, 0, NULL, result, NULL);
   /* a near-defective model (an exactly critically damped mode) has no well-conditioned
    * eigenbasis: the frequency path, which falls back to direct solves, still gives it */
   if (status == LHD_ENUMERIC)
     status = evaluate_frequency(vehicle, model, outputs, n_outputs, input, result);
   return status;
+}
+
+int lhd_response_tangent(const lhd_vehicle *vehicle, const lhd_model *model,
+                         const lhd_output *outputs, size_t n_outputs,
+                         const lhd_response_input *input, const lhd_response_param *params,
+                         size_t n_params, const unsigned char *need,
+                         lhd_response_result *result, double *d_rms) {
+  if (!vehicle || !model || !input || !input->road || !result || !model->has_seat ||
+      !(input->speed_m_s > 0.0) || (n_outputs && !outputs) || (n_params && (!params || !d_rms)))
+    return LHD_EINVAL;
+  return evaluate_covariance(vehicle, model, outputs, n_outputs, input, params, n_params, need,
+                             result, d_rms);
 }

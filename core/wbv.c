@@ -114,6 +114,19 @@ int lhd_wbv_axis_feed(lhd_wbv_axis *axis, const double *accel_m_s2, size_t n) {
   return LHD_OK;
 }
 
+/* Crest factor, the ratios of ISO 2631-1 6.3.3 and their verdicts from the other metrics. */
+static void set_ratios(lhd_wbv_axis_metrics *m) {
+  double aw = m->weighted_rms_m_s2;
+  m->crest_factor = aw > 0.0 ? m->peak_m_s2 / aw : NAN;
+  m->mtvv_ratio = aw > 0.0 ? m->mtvv_m_s2 / aw : NAN;
+  m->vdv_ratio = aw > 0.0 ? m->vdv_m_s175 / (aw * pow(m->duration_s, 0.25)) : NAN;
+  m->crest_factor_exceeded = m->crest_factor > LHD_WBV_CREST_FACTOR_LIMIT;
+  m->mtvv_ratio_exceeded = m->mtvv_ratio > LHD_WBV_MTVV_RATIO_LIMIT;
+  m->vdv_ratio_exceeded = m->vdv_ratio > LHD_WBV_VDV_RATIO_LIMIT;
+  m->basic_method_adequate =
+      !m->crest_factor_exceeded && !m->mtvv_ratio_exceeded && !m->vdv_ratio_exceeded;
+}
+
 int lhd_wbv_axis_metrics_get(const lhd_wbv_axis *axis, lhd_wbv_axis_metrics *out) {
   if (out) memset(out, 0, sizeof *out);
   if (!axis || !out || axis->n == 0) return LHD_EINVAL;
@@ -127,15 +140,36 @@ int lhd_wbv_axis_metrics_get(const lhd_wbv_axis *axis, lhd_wbv_axis_metrics *out
   m.peak_m_s2 = axis->peak;
   m.vdv_m_s175 = pow(axis->sum_w4 / axis->rate_hz, 0.25);
   m.mtvv_m_s2 = axis->n >= axis->window ? sqrt(axis->max_ms) : NAN;
-  double aw = m.weighted_rms_m_s2;
-  m.crest_factor = aw > 0.0 ? m.peak_m_s2 / aw : NAN;
-  m.mtvv_ratio = aw > 0.0 ? m.mtvv_m_s2 / aw : NAN;
-  m.vdv_ratio = aw > 0.0 ? m.vdv_m_s175 / (aw * pow(m.duration_s, 0.25)) : NAN;
-  m.crest_factor_exceeded = m.crest_factor > LHD_WBV_CREST_FACTOR_LIMIT;
-  m.mtvv_ratio_exceeded = m.mtvv_ratio > LHD_WBV_MTVV_RATIO_LIMIT;
-  m.vdv_ratio_exceeded = m.vdv_ratio > LHD_WBV_VDV_RATIO_LIMIT;
-  m.basic_method_adequate =
-      !m.crest_factor_exceeded && !m.mtvv_ratio_exceeded && !m.vdv_ratio_exceeded;
+  set_ratios(&m);
+  *out = m;
+  return LHD_OK;
+}
+
+int lhd_wbv_axis_metrics_combine(const lhd_wbv_axis_metrics *parts, size_t n,
+                                 lhd_wbv_axis_metrics *out) {
+  if (out) memset(out, 0, sizeof *out);
+  if (!parts || !n || !out) return LHD_EINVAL;
+  lhd_wbv_axis_metrics m;
+  memset(&m, 0, sizeof m);
+  double sx = 0.0, sx2 = 0.0, sw2 = 0.0, sw4 = 0.0;
+  m.mtvv_m_s2 = NAN;
+  for (size_t i = 0; i < n; i++) {
+    const lhd_wbv_axis_metrics *p = &parts[i];
+    if (!p->samples || !(p->duration_s > 0.0)) return LHD_EINVAL;
+    m.samples += p->samples;
+    m.duration_s += p->duration_s;
+    sx += p->mean_m_s2 * p->duration_s;
+    sx2 += p->rms_m_s2 * p->rms_m_s2 * p->duration_s;
+    sw2 += p->weighted_rms_m_s2 * p->weighted_rms_m_s2 * p->duration_s;
+    sw4 += pow(p->vdv_m_s175, 4.0);
+    if (p->peak_m_s2 > m.peak_m_s2) m.peak_m_s2 = p->peak_m_s2;
+    if (!isnan(p->mtvv_m_s2) && !(p->mtvv_m_s2 <= m.mtvv_m_s2)) m.mtvv_m_s2 = p->mtvv_m_s2;
+  }
+  m.mean_m_s2 = sx / m.duration_s;
+  m.rms_m_s2 = sqrt(sx2 / m.duration_s);
+  m.weighted_rms_m_s2 = sqrt(sw2 / m.duration_s);
+  m.vdv_m_s175 = pow(sw4, 0.25);
+  set_ratios(&m);
   *out = m;
   return LHD_OK;
 }

@@ -1,5 +1,7 @@
 #include "lhd_design_problem.h"
 
+#include <complex.h>
+#include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -9,6 +11,7 @@
 #include "lhd_error.h"
 #include "lhd_model.h"
 #include "lhd_modes.h"
+#include "lhd_operator.h"
 
 const char *lhd_param_unit(const char *param) {
   if (!strcmp(param, LHD_ROAD_CLASS_OFFSET)) return "classes";
@@ -210,33 +213,49 @@ static double travel_limit(const lhd_vehicle *v, size_t i, const lhd_constraint 
 
 /* max over scenarios and matching deflection outputs of sigma * rms - limit (constraint c),
  * or of sigma * rms itself (a metric: c = NULL). *found: some output matched. */
+/* The output a travel metric or constraint reads: a deflection of `group` along `direction`. */
+static int is_travel_output(const lhd_vehicle *v, const lhd_output *out, const char *group,
+                            int direction) {
+  return out->kind == LHD_OUTPUT_DEFLECTION && out->direction == direction &&
+         !strcmp(output_group(v, out), group);
+}
+
+/* max over scenarios and matching deflection outputs of sigma * rms - limit (constraint c),
+ * or of sigma * rms itself (a metric: c = NULL). *found: some output matched. at (may be NULL)
+ * receives the entry s * n_outputs + o that sets it (the first of equal ones). */
 static double worst_travel(const lhd_vehicle *v, const lhd_ensemble_result *r, const char *group,
-                           int direction, double sigma, const lhd_constraint *con, int *found) {
+                           int direction, double sigma, const lhd_constraint *con, int *found,
+                           size_t *at) {
   double worst = -INFINITY;
   *found = 0;
   for (size_t o = 0; o < r->n_outputs; o++) {
     const lhd_output *out = &r->outputs[o];
-    if (out->kind != LHD_OUTPUT_DEFLECTION || out->direction != direction ||
-        strcmp(output_group(v, out), group))
-      continue;
+    if (!is_travel_output(v, out, group, direction)) continue;
     double limit = con ? travel_limit(v, (size_t)out->connection, con) : 0.0;
     for (size_t s = 0; s < r->n_scenarios; s++) {
-      worst = fmax(worst, sigma * r->output_rms[s * r->n_outputs + o] - limit);
+      double t = sigma * r->output_rms[s * r->n_outputs + o] - limit;
+      if (at && (!*found || t > worst)) *at = s * r->n_outputs + o;
+      worst = fmax(worst, t);
       *found = 1;
     }
   }
   return worst;
 }
 
-/* max over scenarios and contacts of sigma * rms load - static load (ratio: divided by it). */
-static double worst_tyre(const lhd_ensemble_result *r, double sigma, int ratio) {
+/* max over scenarios and contacts of sigma * rms load - static load (ratio: divided by it);
+ * at as for worst_travel (unchanged when there is no tyre). */
+static double worst_tyre(const lhd_ensemble_result *r, double sigma, int ratio, size_t *at) {
   double worst = -INFINITY;
+  int first = 1;
   for (size_t o = 0; o < r->n_outputs; o++) {
     if (r->outputs[o].kind != LHD_OUTPUT_TYRE_LOAD) continue;
     for (size_t s = 0; s < r->n_scenarios; s++) {
       double dyn = sigma * r->output_rms[s * r->n_outputs + o];
       double stat = r->output_static[s * r->n_outputs + o];
-      worst = fmax(worst, ratio ? dyn / stat : dyn - stat);
+      double t = ratio ? dyn / stat : dyn - stat;
+      if (at && (first || t > worst)) *at = s * r->n_outputs + o;
+      worst = fmax(worst, t);
+      first = 0;
     }
   }
   return worst;
@@ -260,13 +279,79 @@ int lhd_metric_value(const lhd_vehicle *v, const lhd_ensemble_result *r, const l
     for (size_t s = 0; s < r->n_scenarios; s++) x = fmax(x, r->av_m_s2[s]);
     break;
   case LHD_METRIC_TRAVEL:
-    x = worst_travel(v, r, m->connection, m->direction, m->sigma, NULL, &found);
+    x = worst_travel(v, r, m->connection, m->direction, m->sigma, NULL, &found, NULL);
     break;
-  case LHD_METRIC_TYRE_LOAD_RATIO: x = worst_tyre(r, m->sigma, 1); break;
+  case LHD_METRIC_TYRE_LOAD_RATIO: x = worst_tyre(r, m->sigma, 1, NULL); break;
   }
   if (!found || !isfinite(x)) return LHD_EINVAL;
   *value = x;
   return LHD_OK;
+}
+
+/* d A(8)_a / d theta_p (seated-health factor included) from the derivatives of r (the
+ * ensemble `ens`): A(8)_a = k_a sqrt(sum_s aw_sa^2 T_s / 8 h). */
+static double a8_axis_derivative(const lhd_ensemble_result *r, const lhd_ensemble *ens,
+                                 size_t a, size_t p) {
+  double k = lhd_wbv_health_k[a], A = r->exposure.a8_axis_m_s2[a], sum = 0.0;
+  if (!(A > 0.0)) return 0.0;
+  for (size_t s = 0; s < r->n_scenarios; s++)
+    sum += r->aw_m_s2[s][a] * ens->scenarios[s].hours * 3600.0 *
+           r->d_aw_m_s2[(p * r->n_scenarios + s) * 3 + a];
+  return k * k * sum / (LHD_WBV_T8_S * A);
+}
+
+/* d value / d theta_p of metric m (lhd_metric_value) from the derivatives of r (evaluated on
+ * the ensemble `ens`): the active axis, scenario or output of a maximum. */
+static double metric_derivative(const lhd_vehicle *v, const lhd_ensemble_result *r,
+                                const lhd_ensemble *ens, const lhd_metric *m, size_t p) {
+  const lhd_wbv_exposure *e = &r->exposure;
+  size_t ns = r->n_scenarios, no = r->n_outputs, at = 0;
+  const double *k = lhd_wbv_health_k;
+  int found = 0;
+  switch (m->kind) {
+  case LHD_METRIC_A8: return a8_axis_derivative(r, ens, e->a8_axis, p);
+  case LHD_METRIC_A8_X: return a8_axis_derivative(r, ens, 0, p);
+  case LHD_METRIC_A8_Y: return a8_axis_derivative(r, ens, 1, p);
+  case LHD_METRIC_A8_Z: return a8_axis_derivative(r, ens, 2, p);
+  case LHD_METRIC_A8_VECTOR: {
+    double d = 0.0;
+    for (size_t a = 0; a < 3; a++) d += e->a8_axis_m_s2[a] * a8_axis_derivative(r, ens, a, p);
+    return e->a8_vector_m_s2 > 0.0 ? d / e->a8_vector_m_s2 : 0.0;
+  }
+  case LHD_METRIC_VDV8: { /* k^4 sum 3 T aw^3 daw / VDV^3 on the highest axis */
+    size_t a = e->vdv_axis;
+    double d = 0.0, vdv = e->vdv_axis_m_s175[a];
+    for (size_t s = 0; s < ns; s++) {
+      double aw = r->aw_m_s2[s][a], T = ens->scenarios[s].hours * 3600.0;
+      d += 3.0 * T * aw * aw * aw * r->d_aw_m_s2[(p * ns + s) * 3 + a];
+    }
+    return vdv > 0.0 ? pow(k[a], 4) * d / (vdv * vdv * vdv) : 0.0;
+  }
+  case LHD_METRIC_WORST_AV: {
+    double x = 0.0;
+    for (size_t s = 0; s < ns; s++)
+      if (r->av_m_s2[s] > x) {
+        x = r->av_m_s2[s];
+        at = s;
+        found = 1;
+      }
+    if (!found) return 0.0;
+    double d = 0.0;
+    for (size_t a = 0; a < 3; a++)
+      d += k[a] * k[a] * r->aw_m_s2[at][a] * r->d_aw_m_s2[(p * ns + at) * 3 + a];
+    return d / x;
+  }
+  case LHD_METRIC_TRAVEL:
+    worst_travel(v, r, m->connection, m->direction, m->sigma, NULL, &found, &at);
+    return found ? m->sigma * r->d_output_rms[p * ns * no + at] : 0.0;
+  case LHD_METRIC_TYRE_LOAD_RATIO: {
+    if (!isfinite(worst_tyre(r, m->sigma, 1, &at))) return 0.0;
+    double rms = r->output_rms[at], stat = r->output_static[at];
+    double drms = r->d_output_rms[p * ns * no + at], dstat = r->d_output_static[p * ns * no + at];
+    return m->sigma * (drms * stat - rms * dstat) / (stat * stat);
+  }
+  }
+  return 0.0;
 }
 
 /* 1 when a scenario of the ensemble runs load case l. */
@@ -282,7 +367,8 @@ typedef struct {
   const lhd_vehicle *v;
   lhd_model *models;             /* [n] */
   lhd_modes *modes;              /* [n] */
-  unsigned char *state;          /* [n] 0 none, 1 model, 2 model and modes */
+  unsigned char *state;          /* [n] 0 none, 1 model, 2 and its undamped modes, 3 and its
+                                    damped modes (at the modes' default speed) */
   size_t n;
 } load_cases;
 
@@ -305,15 +391,21 @@ static void load_cases_free(load_cases *lc) {
   free(lc->state);
 }
 
-/* The model of load case l (and its modes when `modes` is not NULL). */
+/* The model of load case l and, when `modes` is not NULL, its modes: undamped ones only unless
+ * `damped` (a frequency needs no damped modes: no eigenvalue problem of the state matrix). */
 static int load_case_get(load_cases *lc, size_t l, const lhd_model **model,
-                         const lhd_modes **modes, lhd_diag *diag) {
+                         const lhd_modes **modes, int damped, lhd_diag *diag) {
   int status = LHD_OK;
   if (lc->state[l] < 1 && !(status = lhd_model_assemble(lc->v, l, &lc->models[l], diag)))
     lc->state[l] = 1;
   if (!status && modes && lc->state[l] < 2 &&
-      !(status = lhd_modes_compute(&lc->models[l], &lc->modes[l], diag)))
+      !(status = lhd_modes_compute_undamped(&lc->models[l], &lc->modes[l], diag)))
     lc->state[l] = 2;
+  if (!status && modes && damped && lc->state[l] < 3) {
+    status = lhd_modes_add_damped(&lc->models[l], LHD_MODES_DEFAULT_SPEED_M_S, &lc->modes[l],
+                                  diag);
+    lc->state[l] = status ? 1 : 3; /* a failure has freed the modes */
+  }
   if (status) return status;
   *model = &lc->models[l];
   if (modes) *modes = &lc->modes[l];
@@ -332,12 +424,19 @@ static double body_axis_energy(const lhd_model *m, int body, int dof, const doub
   return 0.0;
 }
 
+/* The mode a frequency-band or damping-ratio constraint reads where it is largest: its load
+ * case and mode, and the sign with which the mode's frequency or damping ratio enters g. */
+typedef struct {
+  size_t load_case, mode;
+  double sign;
+} active_mode;
+
 /* Frequency of the lowest mode with at least half the largest share of `body`'s motion along
  * the constraint's axis (the seat's vertical suspension mode for body seat, axis z), in each
  * load case used;
- * g = max over them of min(f - lower, upper - f). */
+ * g = max over them of min(f - lower, upper - f). at (may be NULL): the mode that sets g. */
 static int band_constraint(load_cases *lc, const lhd_ensemble *ens, const lhd_constraint *c,
-                           double *g, lhd_diag *diag) {
+                           double *g, active_mode *at, lhd_diag *diag) {
   int body = lhd_vehicle_body_index(lc->v, c->target);
   if (body < 0) return LHD_EINVAL;
   double worst = -INFINITY;
@@ -345,7 +444,7 @@ static int band_constraint(load_cases *lc, const lhd_ensemble *ens, const lhd_co
     if (!load_case_used(ens, l)) continue;
     const lhd_model *model;
     const lhd_modes *modes;
-    int status = load_case_get(lc, l, &model, &modes, diag);
+    int status = load_case_get(lc, l, &model, &modes, 0, diag);
     if (status) return status;
     /* the lowest mode carrying at least half the largest share of the body's motion along the
        axis: the seat suspension's mode, not a stiffer mode of an operator model riding on it */
@@ -360,7 +459,10 @@ static int band_constraint(load_cases *lc, const lhd_ensemble *ens, const lhd_co
     }
     double f = modes->freq_hz[best];
     if (!(best_e > 0)) return LHD_EINVAL; /* the body cannot move along that axis */
-    worst = fmax(worst, fmin(f - c->lower_hz, c->upper_hz - f));
+    double here = fmin(f - c->lower_hz, c->upper_hz - f);
+    if (at && here > worst)
+      *at = (active_mode){l, best, f - c->lower_hz <= c->upper_hz - f ? 1.0 : -1.0};
+    worst = fmax(worst, here);
   }
   *g = worst;
   return LHD_OK;
@@ -383,15 +485,17 @@ static double group_strain_energy(const lhd_model *m, const lhd_vehicle *v, cons
 
 /* Damping ratio of the connection group's own mode (the largest share of the mode's strain
  * energy, omega^2 / 2 for a mass-normalized shape, in the group's springs along the axis), in
- * each load case used; g = the worst of max(lower - zeta, zeta - upper). */
+ * each load case used; g = the worst of max(lower - zeta, zeta - upper). at as for
+ * band_constraint. */
 static int damping_constraint(load_cases *lc, const lhd_ensemble *ens,
-                              const lhd_constraint *c, double *g, lhd_diag *diag) {
+                              const lhd_constraint *c, double *g, active_mode *at,
+                              lhd_diag *diag) {
   double worst = -INFINITY;
   for (size_t l = 0; l < lc->n; l++) {
     if (!load_case_used(ens, l)) continue;
     const lhd_model *model;
     const lhd_modes *modes;
-    int status = load_case_get(lc, l, &model, &modes, diag);
+    int status = load_case_get(lc, l, &model, &modes, 1, diag);
     if (status) return status;
     size_t best = modes->n;
     double best_share = 0.0;
@@ -411,7 +515,10 @@ static int damping_constraint(load_cases *lc, const lhd_ensemble *ens,
                    lhd_dof_name(c->direction));
       return LHD_EINVAL;
     }
-    worst = fmax(worst, fmax(c->lower - zeta, zeta - c->upper));
+    double here = fmax(c->lower - zeta, zeta - c->upper);
+    if (at && here > worst)
+      *at = (active_mode){l, best, c->lower - zeta >= zeta - c->upper ? -1.0 : 1.0};
+    worst = fmax(worst, here);
   }
   *g = worst;
   return LHD_OK;
@@ -426,7 +533,7 @@ static int static_constraint(load_cases *lc, const lhd_ensemble *ens, const lhd_
     int used = c->load_case >= 0 ? (size_t)c->load_case == l : load_case_used(ens, l);
     if (!used) continue;
     const lhd_model *model;
-    int status = load_case_get(lc, l, &model, NULL, diag);
+    int status = load_case_get(lc, l, &model, NULL, 0, diag);
     if (status) return status;
     for (size_t i = 0; i < lc->v->n_connections; i++) {
       size_t d = (size_t)c->direction;
@@ -441,12 +548,22 @@ static int static_constraint(load_cases *lc, const lhd_ensemble *ens, const lhd_
   return LHD_OK;
 }
 
-/* The scenarios with the design's study-level parameters applied, in *out (NULL when x sets
- * none): a scenario's speed first, then the speed scale on every speed and the road class
- * offset on every roughness (Gd(n0) x 4^offset). */
-static int apply_ensemble_params(const lhd_design_problem *p, const double *x,
-                                 lhd_scenario **out) {
+/* A constraint that reads the load cases' models and modes, not the ensemble. */
+static int model_constraint(load_cases *lc, const lhd_ensemble *ens, const lhd_constraint *c,
+                            double *g, lhd_diag *diag) {
+  switch (c->kind) {
+  case LHD_CONSTRAINT_STATIC_DEFLECTION: return static_constraint(lc, ens, c, g, diag);
+  case LHD_CONSTRAINT_FREQUENCY_BAND: return band_constraint(lc, ens, c, g, NULL, diag);
+  case LHD_CONSTRAINT_DAMPING_RATIO: return damping_constraint(lc, ens, c, g, NULL, diag);
+  default: return LHD_EINVAL;
+  }
+}
+
+int lhd_design_apply_ensemble(const lhd_design_problem *p, const double *x,
+                              lhd_scenario **out) {
+  if (!out) return LHD_EINVAL;
   *out = NULL;
+  if (!p) return LHD_EINVAL;
   for (int pass = 0; pass < 2 && x; pass++)
     for (size_t i = 0; i < p->n_vars; i++) {
       size_t s = 0;
@@ -468,29 +585,221 @@ static int apply_ensemble_params(const lhd_design_problem *p, const double *x,
   return LHD_OK;
 }
 
-int lhd_design_evaluate(const lhd_design_problem *p, const double *x, lhd_design_eval *out,
-                        lhd_ensemble_result *ensemble_out, lhd_diag *diag) {
-  if (ensemble_out) memset(ensemble_out, 0, sizeof *ensemble_out);
-  lhd_diag_clear(diag);
-  if (!p || !out) return LHD_EINVAL;
-  memset(out, 0, sizeof *out);
-  lhd_vehicle v;
-  int status = lhd_design_apply(p, x, &v);
-  if (status) {
-    lhd_diag_set(diag, "cannot apply the design to the vehicle: %s", lhd_strerror(status));
-    return out->status = status;
+/* The derivatives of one vehicle's objectives and constraints with respect to some of the
+ * problem's vehicle variables: their perturbed vehicles in, the derivatives out. */
+typedef struct {
+  size_t n;                                        /* variables differentiated */
+  lhd_ensemble_param param[LHD_OPT_MAX_VARIABLES]; /* the vehicle at x -/+ h, the span */
+  double df[2][LHD_OPT_MAX_VARIABLES];             /* d f_k / d x_q, the metric's unit per
+                                                      the variable's */
+  double dg[LHD_OPT_MAX_CONSTRAINTS][LHD_OPT_MAX_VARIABLES]; /* d g_j / d x_q */
+  int valid;                                       /* every derivative was had */
+} vehicle_tangent;
+
+/* The outputs a problem's travel and tyre metrics and constraints read (an lhd_output_filter). */
+static int output_needed(const lhd_output *o, void *user) {
+  const lhd_design_problem *p = ((const lhd_design_problem *const *)user)[0];
+  const lhd_vehicle *v = ((const lhd_vehicle *const *)user)[1];
+  for (size_t k = 0; k < 2; k++) {
+    const lhd_metric *m = &p->objectives[k];
+    if (m->kind == LHD_METRIC_TRAVEL && is_travel_output(v, o, m->connection, m->direction))
+      return 1;
+    if (m->kind == LHD_METRIC_TYRE_LOAD_RATIO && o->kind == LHD_OUTPUT_TYRE_LOAD) return 1;
   }
-  lhd_ensemble ens = *p->ensemble;
-  lhd_scenario *scaled = NULL;
-  if (!status) status = apply_ensemble_params(p, x, &scaled);
-  if (scaled) ens.scenarios = scaled;
+  for (size_t j = 0; j < p->n_constraints; j++) {
+    const lhd_constraint *c = &p->constraints[j];
+    if (c->kind == LHD_CONSTRAINT_TRAVEL && is_travel_output(v, o, c->target, c->direction))
+      return 1;
+    if (c->kind == LHD_CONSTRAINT_TYRE_LIFT_OFF && o->kind == LHD_OUTPUT_TYRE_LOAD) return 1;
+  }
+  return 0;
+}
+
+static int model_constraint(load_cases *lc, const lhd_ensemble *ens, const lhd_constraint *c,
+                            double *g, lhd_diag *diag);
+
+/* phi^T (K + sum_m d_m k_m d_m^T) phi and phi^T M phi: the locked stiffness and the mass of a
+ * model along a shape. */
+static void locked_forms(const lhd_model *m, const double *phi, double *k, double *mass) {
+  size_t n = m->n;
+  *k = *mass = 0.0;
+  for (size_t j = 0; j < n; j++)
+    for (size_t i = 0; i < n; i++) {
+      *k += phi[i] * m->K[i + n * j] * phi[j];
+      *mass += phi[i] * m->M[i + n * j] * phi[j];
+    }
+  for (size_t b = 0; b < m->n_series; b++) {
+    double d = 0.0;
+    for (size_t j = 0; j < n; j++) d += m->series_map[b * n + j] * phi[j];
+    *k += m->series[b].k * d * d;
+  }
+}
+
+/* The dynamic stiffness Z(s) = s^2 M + s C + K + sum_m d_m d_m^T k c s / (k + c s) (the series
+ * branches at the modes' speed) as q^T Z q (and q^T Z'(s) q in *dz when not NULL). */
+static double complex dynamic_form(const lhd_model *m, double complex s, const double complex *q,
+                                   double complex *dz) {
+  size_t n = m->n;
+  double complex z = 0.0, zp = 0.0;
+  for (size_t j = 0; j < n; j++)
+    for (size_t i = 0; i < n; i++) {
+      double complex qq = q[i] * q[j];
+      z += qq * (s * s * m->M[i + n * j] + s * m->C[i + n * j] + m->K[i + n * j]);
+      zp += qq * (2.0 * s * m->M[i + n * j] + m->C[i + n * j]);
+    }
+  for (size_t b = 0; b < m->n_series; b++) {
+    const lhd_model_series *br = &m->series[b];
+    double c = br->c + br->c_speed / LHD_MODES_DEFAULT_SPEED_M_S, k = br->k;
+    double complex d = 0.0;
+    for (size_t j = 0; j < n; j++) d += m->series_map[b * n + j] * q[j];
+    z += d * d * k * c * s / (k + c * s);
+    zp += d * d * k * k * c / ((k + c * s) * (k + c * s));
+  }
+  if (dz) *dz = zp;
+  return z;
+}
+
+/* d zeta / d theta of the damped mode `mode` of the reference model from the two perturbed
+ * models: the eigenvalue's sensitivity ds = -q^T dZ(s) q / q^T Z'(s) q, q the mode's shape
+ * (Z(s) q = 0, Z symmetric: q is its own left vector), found by inverse iteration from the
+ * undamped shape. Errors: LHD_ENOMEM, LHD_ELAPACK, LHD_EINVAL (an overdamped mode). */
+static int damping_derivative(const lhd_model *m, const lhd_modes *modes, size_t mode,
+                              const lhd_model *lo, const lhd_model *hi, double span,
+                              double *dzeta) {
+  size_t n = m->n;
+  double zeta = modes->damping_ratio[mode], wd = 2.0 * LHD_PI * modes->damped_freq_hz[mode];
+  if (modes->overdamped[mode] || !(wd > 0.0) || !(zeta < 1.0) || lo->n != n || hi->n != n)
+    return LHD_EINVAL;
+  double wn = wd / sqrt(1.0 - zeta * zeta);
+  double complex s = -zeta * wn + I * wd;
+  double complex *Z = malloc((n * n + n) * sizeof *Z), *q = Z + n * n;
+  lapack_int *piv = malloc(n * sizeof *piv);
+  int status = Z && piv ? LHD_OK : LHD_ENOMEM;
+  for (size_t j = 0; !status && j < n; j++)
+    for (size_t i = 0; i < n; i++)
+      Z[i + n * j] = s * s * m->M[i + n * j] + s * m->C[i + n * j] + m->K[i + n * j];
+  for (size_t b = 0; !status && b < m->n_series; b++) {
+    const lhd_model_series *br = &m->series[b];
+    double c = br->c + br->c_speed / LHD_MODES_DEFAULT_SPEED_M_S;
+    double complex y = br->k * c * s / (br->k + c * s);
+    const double *d = m->series_map + b * n;
+    for (size_t j = 0; j < n; j++)
+      for (size_t i = 0; i < n; i++) Z[i + n * j] += d[i] * y * d[j];
+  }
+  for (size_t i = 0; !status && i < n; i++) {
+    double sum = 0.0; /* M phi: the undamped shape's force */
+    for (size_t j = 0; j < n; j++) sum += m->M[i + n * j] * modes->shape[mode * n + j];
+    q[i] = sum;
+  }
+  if (!status && LAPACKE_zgetrf(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n,
+                                (lapack_complex_double *)Z, (lapack_int)n, piv) < 0)
+    status = LHD_ELAPACK;
+  for (int it = 0; it < 2 && !status; it++) { /* two steps of inverse iteration */
+    if (LAPACKE_zgetrs(LAPACK_COL_MAJOR, 'N', (lapack_int)n, 1, (lapack_complex_double *)Z,
+                       (lapack_int)n, piv, (lapack_complex_double *)q, (lapack_int)n))
+      status = LHD_ELAPACK;
+    double norm = 0.0;
+    for (size_t i = 0; i < n; i++) norm = fmax(norm, cabs(q[i]));
+    if (!(norm > 0.0) || !isfinite(norm)) status = LHD_ELAPACK;
+    for (size_t i = 0; !status && i < n; i++) q[i] /= norm;
+  }
+  if (!status) {
+    double complex zp;
+    dynamic_form(m, s, q, &zp);
+    double complex dz = (dynamic_form(hi, s, q, NULL) - dynamic_form(lo, s, q, NULL)) / span;
+    double complex ds = -dz / zp;
+    double as = cabs(s);
+    /* zeta = -Re s / |s| */
+    *dzeta = -(creal(ds) * as * as - creal(s) * creal(conj(s) * ds)) / (as * as * as);
+    if (!isfinite(*dzeta)) status = LHD_ENUMERIC;
+  }
+  free(Z);
+  free(piv);
+  return status;
+}
+
+/* d g / d x_q of the constraints that read models and modes, not the ensemble, from the
+ * perturbed vehicles' models alone (no modes, no response): the static deflection by the
+ * central difference of its static solution; the frequency band by the undamped eigenvalue's
+ * sensitivity dlambda = phi^T (dK - lambda dM) phi; the damping ratio by the damped
+ * eigenvalue's (damping_derivative; an overdamped mode by central differences of its modes).
+ * lc: the reference vehicle's load cases, their modes computed. */
+static int model_constraint_derivatives(const lhd_design_problem *p, load_cases *lc,
+                                        vehicle_tangent *t) {
+  int any = 0;
+  for (size_t j = 0; j < p->n_constraints; j++)
+    any |= p->constraints[j].kind == LHD_CONSTRAINT_STATIC_DEFLECTION ||
+           p->constraints[j].kind == LHD_CONSTRAINT_FREQUENCY_BAND ||
+           p->constraints[j].kind == LHD_CONSTRAINT_DAMPING_RATIO;
+  active_mode at[LHD_OPT_MAX_CONSTRAINTS];
+  memset(at, 0, sizeof at);
+  int status = LHD_OK;
+  for (size_t j = 0; any && j < p->n_constraints && !status; j++) {
+    const lhd_constraint *c = &p->constraints[j];
+    double g;
+    if (c->kind == LHD_CONSTRAINT_FREQUENCY_BAND)
+      status = band_constraint(lc, p->ensemble, c, &g, &at[j], NULL);
+    if (c->kind == LHD_CONSTRAINT_DAMPING_RATIO)
+      status = damping_constraint(lc, p->ensemble, c, &g, &at[j], NULL);
+  }
+  for (size_t q = 0; any && q < t->n && !status; q++) {
+    load_cases lo, hi;
+    int s_lo = load_cases_init(&lo, t->param[q].lo), s_hi = load_cases_init(&hi, t->param[q].hi);
+    status = s_lo ? s_lo : s_hi;
+    double span = t->param[q].span;
+    for (size_t j = 0; j < p->n_constraints && !status; j++) {
+      const lhd_constraint *c = &p->constraints[j];
+      if (c->kind == LHD_CONSTRAINT_TRAVEL || c->kind == LHD_CONSTRAINT_TYRE_LIFT_OFF) continue;
+      const lhd_model *m = NULL, *m_lo = NULL, *m_hi = NULL;
+      const lhd_modes *modes = NULL;
+      if (c->kind != LHD_CONSTRAINT_STATIC_DEFLECTION) {
+        size_t l = at[j].load_case;
+        status = load_case_get(lc, l, &m, &modes, c->kind == LHD_CONSTRAINT_DAMPING_RATIO, NULL);
+        if (!status) status = load_case_get(&lo, l, &m_lo, NULL, 0, NULL);
+        if (!status) status = load_case_get(&hi, l, &m_hi, NULL, 0, NULL);
+        if (status) break;
+      }
+      if (c->kind == LHD_CONSTRAINT_FREQUENCY_BAND) {
+        const double *phi = modes->shape + at[j].mode * modes->n;
+        double f = modes->freq_hz[at[j].mode], w = 2.0 * LHD_PI * f, k_lo, k_hi, m_l, m_h;
+        locked_forms(m_lo, phi, &k_lo, &m_l);
+        locked_forms(m_hi, phi, &k_hi, &m_h);
+        double dlambda = (k_hi - k_lo - w * w * (m_h - m_l)) / span;
+        t->dg[j][q] = at[j].sign * dlambda / (2.0 * w * 2.0 * LHD_PI);
+        continue;
+      }
+      double dzeta;
+      if (c->kind == LHD_CONSTRAINT_DAMPING_RATIO &&
+          !damping_derivative(m, modes, at[j].mode, m_lo, m_hi, span, &dzeta)) {
+        t->dg[j][q] = at[j].sign * dzeta;
+        continue;
+      }
+      double g_lo, g_hi; /* the static deflection, an overdamped mode */
+      status = model_constraint(&lo, p->ensemble, c, &g_lo, NULL);
+      if (!status) status = model_constraint(&hi, p->ensemble, c, &g_hi, NULL);
+      if (!status) t->dg[j][q] = (g_hi - g_lo) / span;
+    }
+    load_cases_free(&lo);
+    load_cases_free(&hi);
+  }
+  return status;
+}
+
+/* Objectives and constraints of one vehicle (the design applied, one operator seated) on the
+ * ensemble `ens` (study-level parameters applied). The ensemble result goes to *r_out on
+ * success when r_out is not NULL. With t (covariance path only), also their derivatives; a
+ * derivative that cannot be had clears t->valid, the values stand. */
+static int evaluate_vehicle(const lhd_design_problem *p, const lhd_vehicle *vp,
+                            const lhd_ensemble *ens, lhd_design_eval *out,
+                            lhd_ensemble_result *r_out, vehicle_tangent *t, lhd_diag *diag) {
+  lhd_vehicle v = *vp; /* shallow: read only */
   lhd_ensemble_result r;
-  if (!status) status = lhd_ensemble_evaluate(&v, &ens, p->method, p->threads, &r);
-  free(scaled);
-  if (status) {
-    lhd_vehicle_free(&v);
-    return out->status = status;
-  }
+  const void *who[2] = {p, &v};
+  int status = t ? lhd_ensemble_evaluate_tangent(&v, ens, p->threads, t->param, t->n,
+                                                 output_needed, (void *)who, &r)
+                 : lhd_ensemble_evaluate(&v, ens, p->method, p->threads, &r);
+  if (status) return status;
+  if (t) t->valid = r.tangent_valid;
   for (size_t s = 0; s < r.n_scenarios && !status; s++)
     if ((status = r.status[s]))
       lhd_diag_set(diag, "scenario %s: %s", p->ensemble->scenarios[s].name,
@@ -503,6 +812,8 @@ int lhd_design_evaluate(const lhd_design_problem *p, const double *x, lhd_design
     status = lhd_metric_value(&v, &r, &p->objectives[k], &out->f[k]);
     if (status)
       lhd_diag_set(diag, "objective %s: %s", p->objectives[k].column, lhd_strerror(status));
+    for (size_t q = 0; t && t->valid && !status && q < t->n; q++)
+      t->df[k][q] = metric_derivative(&v, &r, ens, &p->objectives[k], q);
   }
   load_cases lc;
   int lc_status = load_cases_init(&lc, &v);
@@ -511,17 +822,25 @@ int lhd_design_evaluate(const lhd_design_problem *p, const double *x, lhd_design
     const lhd_constraint *c = &p->constraints[j];
     int found = 1;
     switch (c->kind) {
-    case LHD_CONSTRAINT_TRAVEL:
-      out->g[j] = worst_travel(&v, &r, c->target, c->direction, c->sigma, c, &found);
+    case LHD_CONSTRAINT_TRAVEL: {
+      size_t at = 0, ns = r.n_scenarios, no = r.n_outputs;
+      out->g[j] = worst_travel(&v, &r, c->target, c->direction, c->sigma, c, &found, &at);
       if (!found) status = LHD_EINVAL;
+      for (size_t q = 0; t && t->valid && !status && q < t->n; q++)
+        t->dg[j][q] = c->sigma * r.d_output_rms[q * ns * no + at];
       for (size_t i = 0; i < v.n_connections && !status; i++)
         if (!strcmp(v.connections[i].param, c->target)) {
           out->g_scale[j] = travel_limit(&v, i, c);
           break;
         }
       break;
+    }
     case LHD_CONSTRAINT_TYRE_LIFT_OFF: {
-      out->g[j] = worst_tyre(&r, c->sigma, 0);
+      size_t at = 0, ns = r.n_scenarios, no = r.n_outputs;
+      out->g[j] = worst_tyre(&r, c->sigma, 0, &at);
+      for (size_t q = 0; t && t->valid && q < t->n && isfinite(out->g[j]); q++)
+        t->dg[j][q] = c->sigma * r.d_output_rms[q * ns * no + at] -
+                      r.d_output_static[q * ns * no + at];
       double smallest = INFINITY;
       for (size_t o = 0; o < r.n_outputs; o++)
         if (r.outputs[o].kind == LHD_OUTPUT_TYRE_LOAD)
@@ -532,15 +851,15 @@ int lhd_design_evaluate(const lhd_design_problem *p, const double *x, lhd_design
       break;
     }
     case LHD_CONSTRAINT_STATIC_DEFLECTION:
-      status = static_constraint(&lc, p->ensemble, c, &out->g[j], diag);
+      status = model_constraint(&lc, p->ensemble, c, &out->g[j], diag);
       out->g_scale[j] = c->limit;
       break;
     case LHD_CONSTRAINT_FREQUENCY_BAND:
-      status = band_constraint(&lc, p->ensemble, c, &out->g[j], diag);
+      status = model_constraint(&lc, p->ensemble, c, &out->g[j], diag);
       out->g_scale[j] = c->upper_hz - c->lower_hz;
       break;
     case LHD_CONSTRAINT_DAMPING_RATIO:
-      status = damping_constraint(&lc, p->ensemble, c, &out->g[j], diag);
+      status = model_constraint(&lc, p->ensemble, c, &out->g[j], diag);
       /* the band's width, or the one bound given */
       out->g_scale[j] = isfinite(c->lower) && isfinite(c->upper) ? c->upper - c->lower
                         : isfinite(c->upper)                      ? c->upper
@@ -554,10 +873,290 @@ int lhd_design_evaluate(const lhd_design_problem *p, const double *x, lhd_design
       lhd_diag_set(diag, "constraint %s: %s", c->column, lhd_diag_text(&detail, status));
     }
   }
+  if (!status && t && t->valid && model_constraint_derivatives(p, &lc, t)) t->valid = 0;
   load_cases_free(&lc);
-  out->status = status;
-  lhd_vehicle_free(&v);
-  if (ensemble_out && !status) *ensemble_out = r;
+  if (r_out && !status) *r_out = r;
   else lhd_ensemble_result_free(&r);
   return status;
+}
+
+/* Fold operator j's evaluation e into the population's (out): each objective the worst over
+ * the operators or the weighted mean, each constraint the worst. */
+static void combine_operator(const lhd_design_problem *p, size_t j, const lhd_design_eval *e,
+                             lhd_design_eval *out) {
+  const lhd_operator_population *pop = &p->ensemble->operators;
+  double wsum = 0.0;
+  for (size_t i = 0; i < pop->n; i++) wsum += pop->operators[i].weight;
+  double w = pop->operators[j].weight / wsum;
+  int worst = pop->objective == LHD_OPERATORS_WORST;
+  int governs = j == 0 || e->f[0] > out->operator_f[out->governing_operator][0];
+  memcpy(out->operator_f[j], e->f, sizeof e->f);
+  memcpy(out->operator_a8_axis_m_s2[j], e->a8_axis_m_s2, sizeof e->a8_axis_m_s2);
+  out->n_operators = j + 1;
+  if (governs) out->governing_operator = j;
+  for (int k = 0; k < 2; k++)
+    out->f[k] = !worst ? out->f[k] + w * e->f[k] : j == 0 ? e->f[k] : fmax(out->f[k], e->f[k]);
+  for (size_t c = 0; c < p->n_constraints; c++) {
+    out->g[c] = j == 0 ? e->g[c] : fmax(out->g[c], e->g[c]);
+    out->g_scale[c] = e->g_scale[c];
+  }
+  for (int a = 0; a < 3; a++)
+    out->a8_axis_m_s2[a] = worst ? (governs ? e->a8_axis_m_s2[a] : out->a8_axis_m_s2[a])
+                                 : out->a8_axis_m_s2[a] + w * e->a8_axis_m_s2[a];
+  if (worst && governs) out->a8_axis = e->a8_axis;
+  if (!worst) {
+    out->a8_axis = 0;
+    for (size_t a = 1; a < 3; a++)
+      if (out->a8_axis_m_s2[a] > out->a8_axis_m_s2[out->a8_axis]) out->a8_axis = a;
+  }
+}
+
+/* The design's vehicle variables, perturbed: vehicles[2 q], [2 q + 1] the design with
+ * variable var[q] at x (1 -/+ GRADIENT_STEP) (an absolute step at 0), span their difference. */
+#define GRADIENT_STEP 1e-4
+
+typedef struct {
+  size_t n;
+  size_t var[LHD_OPT_MAX_VARIABLES];
+  double span[LHD_OPT_MAX_VARIABLES];
+  lhd_vehicle vehicles[2 * LHD_OPT_MAX_VARIABLES];
+} perturbed_designs;
+
+static void perturbed_free(perturbed_designs *pd) {
+  for (size_t i = 0; i < 2 * pd->n; i++) lhd_vehicle_free(&pd->vehicles[i]);
+  pd->n = 0;
+}
+
+static int perturbed_build(const lhd_design_problem *p, const double *x, perturbed_designs *pd) {
+  memset(pd, 0, sizeof *pd);
+  int status = LHD_OK;
+  for (size_t i = 0; i < p->n_vars && !status; i++) {
+    if (lhd_design_param_is_ensemble(p->vars[i].param)) continue;
+    double xs[LHD_OPT_MAX_VARIABLES], h = x[i] != 0.0 ? GRADIENT_STEP * fabs(x[i]) : GRADIENT_STEP;
+    memcpy(xs, x, p->n_vars * sizeof *xs);
+    size_t q = pd->n++;
+    pd->var[q] = i;
+    xs[i] = x[i] - h;
+    status = lhd_design_apply(p, xs, &pd->vehicles[2 * q]);
+    pd->span[q] = -xs[i];
+    xs[i] = x[i] + h;
+    if (!status) status = lhd_design_apply(p, xs, &pd->vehicles[2 * q + 1]);
+    pd->span[q] += xs[i];
+  }
+  if (status) perturbed_free(pd);
+  return status;
+}
+
+/* The seated vehicles of operator `kg` for every perturbed design (t's params; free with
+ * seated_free). */
+static int seated_build(const lhd_design_problem *p, const perturbed_designs *pd, double kg,
+                        lhd_vehicle *seated, vehicle_tangent *t, lhd_diag *diag) {
+  memset(t, 0, sizeof *t);
+  int status = LHD_OK;
+  for (size_t i = 0; i < 2 * pd->n && !status; i++) {
+    status = kg > 0 ? lhd_operator_fit(&pd->vehicles[i], kg, p->air_suspension, &seated[i], diag)
+                    : lhd_vehicle_copy(&pd->vehicles[i], &seated[i]);
+    if (status) memset(&seated[i], 0, sizeof seated[i]);
+  }
+  t->n = pd->n;
+  for (size_t q = 0; q < pd->n; q++)
+    t->param[q] = (lhd_ensemble_param){&seated[2 * q], &seated[2 * q + 1], pd->span[q]};
+  return status;
+}
+
+static void seated_free(lhd_vehicle *seated, size_t n) {
+  for (size_t i = 0; i < 2 * n; i++) lhd_vehicle_free(&seated[i]);
+}
+
+/* Fold operator j's derivatives into the population's, as combine_operator folds the values
+ * (before it does: `out` still holds the operators before j): the maximum's derivative is the
+ * active operator's (the first of equal ones), the weighted mean's the weighted mean. */
+static void combine_tangent(const lhd_design_problem *p, size_t j, const lhd_design_eval *e,
+                            const lhd_design_eval *out, const vehicle_tangent *t,
+                            vehicle_tangent *sum) {
+  const lhd_operator_population *pop = &p->ensemble->operators;
+  double wsum = 0.0;
+  for (size_t i = 0; i < pop->n; i++) wsum += pop->operators[i].weight;
+  double w = pop->n ? pop->operators[j].weight / wsum : 1.0;
+  int worst = pop->n == 0 || pop->objective == LHD_OPERATORS_WORST;
+  sum->n = t->n;
+  for (size_t q = 0; q < t->n; q++) {
+    for (int k = 0; k < 2; k++)
+      sum->df[k][q] = !worst ? (j ? sum->df[k][q] : 0.0) + w * t->df[k][q]
+                      : j == 0 || e->f[k] > out->f[k] ? t->df[k][q] : sum->df[k][q];
+    for (size_t c = 0; c < p->n_constraints; c++)
+      sum->dg[c][q] = j == 0 || e->g[c] > out->g[c] ? t->dg[c][q] : sum->dg[c][q];
+  }
+}
+
+/* lhd_design_evaluate; with t (vehicle variables perturbed as pd says), also the derivatives
+ * with respect to them in t (t->valid cleared when some cannot be had). */
+static int design_evaluate(const lhd_design_problem *p, const double *x, lhd_design_eval *out,
+                           lhd_ensemble_result *ensemble_out, const perturbed_designs *pd,
+                           vehicle_tangent *t, lhd_diag *diag) {
+  if (ensemble_out) memset(ensemble_out, 0, sizeof *ensemble_out);
+  lhd_diag_clear(diag);
+  if (!p || !out) return LHD_EINVAL;
+  memset(out, 0, sizeof *out);
+  lhd_vehicle v;
+  int status = lhd_design_apply(p, x, &v);
+  if (status) {
+    lhd_diag_set(diag, "cannot apply the design to the vehicle: %s", lhd_strerror(status));
+    return out->status = status;
+  }
+  lhd_ensemble ens = *p->ensemble;
+  lhd_scenario *scaled = NULL;
+  status = lhd_design_apply_ensemble(p, x, &scaled);
+  if (scaled) ens.scenarios = scaled;
+  const lhd_operator_population *pop = &p->ensemble->operators;
+  lhd_vehicle *seated_t = NULL;
+  vehicle_tangent *tj = NULL;
+  if (t) {
+    memset(t, 0, sizeof *t);
+    t->valid = 1;
+    seated_t = calloc(2 * LHD_OPT_MAX_VARIABLES, sizeof *seated_t);
+    tj = malloc(sizeof *tj);
+    if (!status && (!seated_t || !tj)) status = LHD_ENOMEM;
+  }
+  /* a perturbed vehicle that cannot be built costs the derivatives (t->valid), not the value */
+  if (!status && pop->n == 0) {
+    lhd_design_eval e;
+    memset(&e, 0, sizeof e);
+    int with_t = t && !seated_build(p, pd, 0.0, seated_t, tj, NULL);
+    status = evaluate_vehicle(p, &v, &ens, out, ensemble_out, with_t ? tj : NULL, diag);
+    if (!status && with_t) combine_tangent(p, 0, out, &e, tj, t);
+    if (t) t->valid = with_t && tj->valid;
+    if (t) seated_free(seated_t, pd->n);
+  }
+  lhd_ensemble_result governing;
+  memset(&governing, 0, sizeof governing);
+  for (size_t j = 0; j < pop->n && !status; j++) {
+    lhd_vehicle seated;
+    lhd_design_eval e;
+    lhd_ensemble_result r;
+    memset(&e, 0, sizeof e);
+    double kg = pop->operators[j].mass_kg;
+    status = lhd_operator_fit(&v, kg, p->air_suspension, &seated, diag);
+    int with_t = !status && t && !seated_build(p, pd, kg, seated_t, tj, NULL);
+    if (!status)
+      status = evaluate_vehicle(p, &seated, &ens, &e, ensemble_out ? &r : NULL,
+                                with_t ? tj : NULL, diag);
+    lhd_vehicle_free(&seated);
+    if (t) seated_free(seated_t, pd->n);
+    if (t && !with_t) t->valid = 0;
+    if (status) {
+      lhd_diag detail = {0};
+      if (diag) detail = *diag;
+      lhd_diag_set(diag, "operator of %g kg: %s", kg, lhd_diag_text(&detail, status));
+      break;
+    }
+    if (with_t) {
+      combine_tangent(p, j, &e, out, tj, t);
+      t->valid &= tj->valid;
+    }
+    combine_operator(p, j, &e, out);
+    if (ensemble_out) {
+      if (out->governing_operator == j) {
+        lhd_ensemble_result_free(&governing);
+        governing = r;
+      } else {
+        lhd_ensemble_result_free(&r);
+      }
+    }
+  }
+  free(seated_t);
+  free(tj);
+  free(scaled);
+  lhd_vehicle_free(&v);
+  if (ensemble_out && pop->n) {
+    if (status) lhd_ensemble_result_free(&governing);
+    else *ensemble_out = governing;
+  }
+  return out->status = status;
+}
+
+int lhd_design_evaluate(const lhd_design_problem *p, const double *x, lhd_design_eval *out,
+                        lhd_ensemble_result *ensemble_out, lhd_diag *diag) {
+  return design_evaluate(p, x, out, ensemble_out, NULL, NULL, diag);
+}
+
+/* Central difference in the scaled variable i (one-sided at a bound) of f and g. */
+static int fd_component(const lhd_design_problem *p, const double *u, size_t i, double step,
+                        double *df, double *dg) {
+  size_t n = p->n_vars;
+  double lower, upper, us[LHD_OPT_MAX_VARIABLES], x[LHD_OPT_MAX_VARIABLES];
+  double bx[LHD_OPT_MAX_VARIABLES], bu[LHD_OPT_MAX_VARIABLES]; /* the bounds, scaled */
+  for (size_t k = 0; k < n; k++) bx[k] = p->vars[k].lower;
+  lhd_design_to_scaled(p, bx, bu);
+  lower = bu[i];
+  for (size_t k = 0; k < n; k++) bx[k] = p->vars[k].upper;
+  lhd_design_to_scaled(p, bx, bu);
+  upper = bu[i];
+  double h = step * fmax(1.0, fabs(u[i]));
+  double hi = fmin(h, upper - u[i]), lo = fmin(h, u[i] - lower);
+  if (!(hi > 0)) hi = 0.0;
+  if (!(lo > 0)) lo = 0.0;
+  if (!(hi + lo > 0)) {
+    df[i] = df[n + i] = 0.0;
+    for (size_t j = 0; j < p->n_constraints; j++) dg[j * n + i] = 0.0;
+    return LHD_OK;
+  }
+  lhd_design_eval ep, em;
+  memcpy(us, u, n * sizeof *us);
+  us[i] = u[i] + hi;
+  lhd_design_from_scaled(p, us, x);
+  int status = lhd_design_evaluate(p, x, &ep, NULL, NULL);
+  us[i] = u[i] - lo;
+  lhd_design_from_scaled(p, us, x);
+  if (!status) status = lhd_design_evaluate(p, x, &em, NULL, NULL);
+  if (status) return status;
+  for (size_t k = 0; k < 2; k++) df[k * n + i] = (ep.f[k] - em.f[k]) / (hi + lo);
+  for (size_t j = 0; j < p->n_constraints; j++) dg[j * n + i] = (ep.g[j] - em.g[j]) / (hi + lo);
+  return LHD_OK;
+}
+
+int lhd_design_gradient(const lhd_design_problem *p, const double *x, double fd_step,
+                        lhd_design_eval *out, double *df, double *dg, lhd_diag *diag) {
+  lhd_diag_clear(diag);
+  if (out) memset(out, 0, sizeof *out);
+  if (!p || !x || !out || !df || (p->n_constraints && !dg) || !(fd_step > 0)) return LHD_EINVAL;
+  size_t n = p->n_vars, m = p->n_constraints;
+  perturbed_designs *pd = malloc(sizeof *pd);
+  vehicle_tangent *t = malloc(sizeof *t);
+  int status = pd && t ? LHD_OK : LHD_ENOMEM;
+  /* a perturbed design that cannot be applied (a variable at 0 stepped below it): all by
+     finite differences, one-sided at the bound */
+  int analytic = !status && p->method == LHD_RESPONSE_COVARIANCE && !perturbed_build(p, x, pd);
+  if (pd && !analytic) pd->n = 0;
+  if (!status)
+    status = design_evaluate(p, x, out, NULL, analytic ? pd : NULL, analytic ? t : NULL, diag);
+  if (status) {
+    if (pd && analytic) perturbed_free(pd);
+    free(pd);
+    free(t);
+    return status;
+  }
+  int done[LHD_OPT_MAX_VARIABLES] = {0};
+  if (analytic && t->valid)
+    for (size_t q = 0; q < pd->n; q++) {
+      size_t i = pd->var[q];
+      /* d/du = d/dx dx/du: x = 10^u on a log scale */
+      double dxdu = p->vars[i].scale == LHD_SCALE_LOG ? x[i] * log(10.0) : 1.0;
+      for (size_t k = 0; k < 2; k++) df[k * n + i] = t->df[k][q] * dxdu;
+      for (size_t j = 0; j < m; j++) dg[j * n + i] = t->dg[j][q] * dxdu;
+      done[i] = 1;
+    }
+  if (analytic) perturbed_free(pd);
+  free(pd);
+  free(t);
+  /* the rest by central differences of the evaluation; a step that cannot be evaluated gives
+     a zero component (the point itself could be) */
+  double u[LHD_OPT_MAX_VARIABLES];
+  lhd_design_to_scaled(p, x, u);
+  for (size_t i = 0; i < n; i++)
+    if (!done[i] && fd_component(p, u, i, fd_step, df, dg)) {
+      for (size_t k = 0; k < 2; k++) df[k * n + i] = 0.0;
+      for (size_t j = 0; j < m; j++) dg[j * n + i] = 0.0;
+    }
+  return LHD_OK;
 }

@@ -20,6 +20,10 @@
  *    suspension mode for seat, z), at the modes' default speed. It keeps a design to damping a
  *    real part can deliver (a seat damper near 0.2-0.5, an elastomer mount below about 0.2).
  * Each is the worst case over the scenarios (or load cases) of the ensemble.
+ *
+ * With an operator population (lhd_ensemble.operators, lhd_operator.h) every design is evaluated
+ * for each operator's seated mass: the objectives are the worst operator's or the weighted mean,
+ * as the population says; each constraint is the worst over the operators.
  */
 #ifndef LHD_DESIGN_PROBLEM_H
 #define LHD_DESIGN_PROBLEM_H
@@ -112,6 +116,9 @@ typedef struct {
   size_t n_constraints;
   enum lhd_response_method method;
   int threads;                   /* OpenMP threads across scenarios, 0 = default */
+  char air_suspension[LHD_NAME_MAX]; /* connection parameter prefix of an air seat suspension
+                                    that re-levels to each operator ("" = none: a mechanical
+                                    seat keeps its rates) */
 } lhd_design_problem;
 
 typedef struct {
@@ -122,21 +129,59 @@ typedef struct {
   double a8_axis_m_s2[3];        /* the ensemble's A(8) per axis with the seated-health factors
                                     (1.4 A(8)x, 1.4 A(8)y, A(8)z), m/s^2 */
   size_t a8_axis;                /* the axis that sets the EU A(8): 0 x, 1 y, 2 z */
+  /* the operator population (all 0 without one) */
+  size_t n_operators;            /* operators evaluated */
+  size_t governing_operator;     /* the operator with the highest primary objective; its
+                                    ensemble result is the one handed back */
+  double operator_f[LHD_OPERATORS_MAX][2]; /* each operator's objectives, their units (f: the
+                                    worst of each over the operators, or the weighted mean) */
+  double operator_a8_axis_m_s2[LHD_OPERATORS_MAX][3]; /* each operator's A(8) per axis, m/s^2 */
 } lhd_design_eval;
 
 /* Evaluate design x (physical values of the variables, [n_vars]); NULL x = the baseline.
  * If ensemble_out is not NULL it receives the ensemble result on success (caller frees; zeroed
- * otherwise). Errors (returned and in out->status): LHD_EINVAL, LHD_ENOMEM, and any evaluation
- * status (unstable model, failed scenario: LHD_ENUMERIC...); diag (may be NULL) says which
- * scenario, objective or constraint failed and why. */
+ * otherwise): with an operator population, the governing operator's. a8_axis_m_s2 and a8_axis
+ * are the governing operator's too for the worst-operator objective, the weighted means (and
+ * their highest axis) for the weighted one. Errors (returned and in out->status): LHD_EINVAL,
+ * LHD_ENOMEM, and any evaluation status (unstable model, failed scenario: LHD_ENUMERIC...); diag
+ * (may be NULL) says which scenario, objective or constraint failed and why. */
 int lhd_design_evaluate(const lhd_design_problem *problem, const double *x, lhd_design_eval *out,
                         lhd_ensemble_result *ensemble_out, lhd_diag *diag);
+
+/* Design x evaluated (*out exactly as lhd_design_evaluate gives it) with the gradient of its
+ * objectives and constraints with respect to the scaled variables u (lhd_design_to_scaled):
+ * df[k * n_vars + i] = d f_k / d u_i, dg[j * n_vars + i] = d g_j / d u_i, in the units of f
+ * and g (g not normalized by g_scale). On the covariance path a vehicle parameter's derivative
+ * is analytic: the covariance solution differentiated in its eigenbasis (lhd_response_tangent),
+ * chained through the weighted r.m.s., A(8) and VDV, the largest travel or tyre load (the
+ * scenario and output that set it) and the operator population (the operator that sets a
+ * maximum, or the weighted mean); the static-deflection, frequency-band and damping-ratio
+ * constraints, which read models and modes and no response, by central differences of those
+ * constraints on the vehicle with the parameter at x (1 -/+ 1e-4) (an assembly and a modal
+ * analysis each). Where two operators, scenarios or outputs tie for a maximum the derivative is
+ * the first one's: a one-sided derivative at a kink, left to the optimizer like any kink.
+ * Study-level parameters (road.class_offset, speeds), the frequency path and a scenario the
+ * covariance path hands to the frequency path get central differences of lhd_design_evaluate
+ * in u with step fd_step x max(1, |u_i|) (one-sided at a bound), and so do all variables when
+ * a perturbed design cannot be built (a variable at 0); a component whose steps cannot be
+ * evaluated is 0. The status is that of evaluating x: LHD_EINVAL (NULL arguments, fd_step not
+ * positive), LHD_ENOMEM, and lhd_design_evaluate's (in out->status, diag as it says). */
+int lhd_design_gradient(const lhd_design_problem *problem, const double *x, double fd_step,
+                        lhd_design_eval *out, double *df, double *dg, lhd_diag *diag);
 
 /* The vehicle with design x applied (a deep copy; free with lhd_vehicle_free). A variable on a
  * direction that is rigid in the vehicle file (an absent retrofit suspension, e.g.
  * axle_rear.kz) releases that direction into a spring-damper for every design x; x = NULL is
  * the machine as built, so the baseline is the "absent" option. */
 int lhd_design_apply(const lhd_design_problem *problem, const double *x, lhd_vehicle *out);
+
+/* The ensemble's scenarios with design x's study-level parameters applied, in *out (a copy of
+ * all n_scenarios, free() it; NULL when x sets none - the ensemble's own apply): a scenario's
+ * speed first, then the speed scale on every speed and the road class offset on every
+ * roughness (Gd(n0) x 4^offset). Errors: LHD_EINVAL (a speed or scale that is not positive),
+ * LHD_ENOMEM. */
+int lhd_design_apply_ensemble(const lhd_design_problem *problem, const double *x,
+                              lhd_scenario **out);
 
 /* Where variable i's value x sits: -1 on its lower bound, +1 on its upper bound (within 1e-3
  * of the scaled range), 0 inside. A design on a bound is the search telling that the bound,

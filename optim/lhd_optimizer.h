@@ -3,10 +3,11 @@
  * an epsilon-constraint sweep with a non-dominated filter (docs/optimization.md).
  *
  * The driver works in the problem's scaled variables u (e.g. log10 of a stiffness) within
- * [lower, upper]. Gradients for the gradient-based algorithms are central finite differences
- * of the evaluation. NLopt's success codes are not trusted: every returned point is evaluated
- * again and judged feasible only if all g <= feasibility_tol. COBYLA may step outside the
- * bounds: points are clamped before evaluation.
+ * [lower, upper]. Gradients for the gradient-based algorithms are the problem's own (its
+ * gradient function, when it has one and the settings ask for it) or central finite
+ * differences of the evaluation. NLopt's success codes are not trusted: every returned point is
+ * evaluated again and judged feasible only if all g <= feasibility_tol. COBYLA may step outside
+ * the bounds: points are clamped before evaluation.
  */
 #ifndef LHD_OPTIMIZER_H
 #define LHD_OPTIMIZER_H
@@ -26,6 +27,12 @@ extern "C" {
  * negative LHD_E* status for a design that cannot be evaluated (recorded, treated as bad). */
 typedef int (*lhd_opt_eval_fn)(void *ctx, const double *u, double f[2], double *g);
 
+/* Evaluate the design u like lhd_opt_eval_fn and the gradients of f and g with respect to u:
+ * df[k * n + i] = d f_k / d u_i, dg[j * n + i] = d g_j / d u_i (same normalization as f, g).
+ * Returns 0 or a negative LHD_E* status. */
+typedef int (*lhd_opt_gradient_fn)(void *ctx, const double *u, double f[2], double *g,
+                                   double *df, double *dg);
+
 /* Called after every evaluation, in order (history). run: the sub-optimization's index. */
 typedef void (*lhd_opt_record_fn)(void *user, size_t run, const double *u, const double f[2],
                                   const double *g, int status);
@@ -37,8 +44,13 @@ typedef struct {
   double start[LHD_OPT_MAX_VARIABLES];      /* first start point (the baseline), scaled */
   size_t n_constraints;                     /* <= LHD_OPT_MAX_CONSTRAINTS */
   lhd_opt_eval_fn eval;
+  lhd_opt_gradient_fn gradient;             /* may be NULL: finite differences of eval */
   void *ctx;
 } lhd_opt_problem;
+
+/* Where the gradient-based algorithms' gradients come from: the problem's gradient function
+ * (finite differences when it has none), or central finite differences of its evaluation. */
+enum lhd_opt_gradient { LHD_OPT_GRADIENT_ANALYTIC, LHD_OPT_GRADIENT_FINITE_DIFFERENCE };
 
 enum lhd_opt_algorithm { LHD_OPT_SLSQP, LHD_OPT_MMA, LHD_OPT_COBYLA, LHD_OPT_ISRES };
 
@@ -46,7 +58,10 @@ typedef struct {
   enum lhd_opt_algorithm algorithm;
   size_t starts;            /* start points: the problem's start, then seeded random points */
   unsigned long seed;       /* start points and NLopt's own RNG (ISRES) */
-  size_t max_evaluations;   /* per start (gradient evaluations count 2n + 1 each) */
+  size_t max_evaluations;   /* per start (a gradient evaluation counts 2n + 1, the cost of its
+                               finite differences, however it is computed: both ways take the
+                               same number of NLopt steps) */
+  enum lhd_opt_gradient gradient; /* default finite differences (see lhd_opt_settings_default) */
   double xtol_rel;          /* NLopt relative x tolerance in scaled variables */
   double ftol_rel;
   double fd_step;           /* central-difference step in scaled variables */
@@ -56,8 +71,12 @@ typedef struct {
   void *record_user;
 } lhd_opt_settings;
 
-/* Defaults: SLSQP, 3 starts, seed 1, 300 evaluations, xtol 1e-7, ftol 1e-10, step 1e-5,
- * feasibility 1e-6. */
+/* Defaults: SLSQP, 3 starts, seed 1, 300 evaluations, finite-difference gradients, xtol 1e-7,
+ * ftol 1e-10, step 1e-5, feasibility 1e-6. Finite differences stay the default for now: with
+ * the design problem's analytic gradients SLSQP takes the same steps on the default study, but
+ * where it stops on its budget before converging (sweep points creeping along a damping-ratio
+ * bound) it returns more points infeasible by a few 1e-6, and the front loses them
+ * (docs/performance.md). */
 void lhd_opt_settings_default(lhd_opt_settings *settings);
 
 typedef struct {
@@ -89,9 +108,10 @@ int lhd_opt_minimize(const lhd_opt_problem *problem, const lhd_opt_settings *set
 int lhd_opt_pareto(const lhd_opt_problem *problem, const lhd_opt_settings *settings,
                    size_t n_points, lhd_opt_point **points, size_t *count);
 
-/* The gradients the gradient-based algorithms see: central differences (one-sided at a bound)
- * of f[0], f[1] and g at u, with the settings' step. df: [2][n] row-major, dg: [n_constraints][n]
- * row-major (may be NULL). Returns the status of the evaluation at u. */
+/* The gradients the gradient-based algorithms see: the problem's gradient function, or central
+ * differences (one-sided at a bound) of f[0], f[1] and g at u with the settings' step.
+ * df: [2][n] row-major, dg: [n_constraints][n] row-major (may be NULL). Returns the status of
+ * the evaluation at u. */
 int lhd_opt_gradient(const lhd_opt_problem *problem, const lhd_opt_settings *settings,
                      const double *u, double *df, double *dg);
 
@@ -101,6 +121,10 @@ size_t lhd_opt_nondominated(lhd_opt_point *pts, size_t n);
 
 /* "SUCCESS", "XTOL_REACHED", ... for an nlopt_result code. */
 const char *lhd_opt_code_name(int nlopt_code);
+
+/* Parse "analytic", "finite_difference". Returns 0, or -1 for an unknown name. */
+int lhd_opt_gradient_parse(const char *name, enum lhd_opt_gradient *out);
+const char *lhd_opt_gradient_name(enum lhd_opt_gradient gradient);
 
 /* Parse "slsqp", "mma", "cobyla", "isres". Returns 0, or -1 for an unknown name. */
 int lhd_opt_algorithm_parse(const char *name, enum lhd_opt_algorithm *out);

@@ -14,6 +14,7 @@ void lhd_opt_settings_default(lhd_opt_settings *s) {
   s->starts = 3;
   s->seed = 1;
   s->max_evaluations = 300;
+  s->gradient = LHD_OPT_GRADIENT_FINITE_DIFFERENCE;
   s->xtol_rel = 1e-7;
   s->ftol_rel = 1e-10;
   s->fd_step = 1e-5;
@@ -33,6 +34,21 @@ int lhd_opt_algorithm_parse(const char *name, enum lhd_opt_algorithm *out) {
 
 const char *lhd_opt_algorithm_name(enum lhd_opt_algorithm a) {
   return (unsigned)a < 4 ? algorithm_names[a] : "?";
+}
+
+static const char *const gradient_names[] = {"analytic", "finite_difference"};
+
+int lhd_opt_gradient_parse(const char *name, enum lhd_opt_gradient *out) {
+  for (int i = 0; i < 2; i++)
+    if (!strcmp(name, gradient_names[i])) {
+      *out = (enum lhd_opt_gradient)i;
+      return 0;
+    }
+  return -1;
+}
+
+const char *lhd_opt_gradient_name(enum lhd_opt_gradient g) {
+  return (unsigned)g < 2 ? gradient_names[g] : "?";
 }
 
 const char *lhd_opt_code_name(int code) { return nlopt_result_to_string((nlopt_result)code); }
@@ -77,19 +93,57 @@ static int evaluate_raw(run_state *rs, const double *u_in, double f[2], double *
   return status;
 }
 
-static void ensure_point(run_state *rs, const double *u) {
-  size_t n = rs->p->n;
-  if (rs->have && !memcmp(rs->u, u, n * sizeof *u)) return;
-  memcpy(rs->u, u, n * sizeof *u);
-  rs->status = evaluate_raw(rs, u, rs->f, rs->g);
-  rs->have = 1;
-  rs->have_grad = 0;
+/* The problem's own gradients are used */
+static int analytic(const run_state *rs) {
+  return rs->p->gradient && rs->s->gradient == LHD_OPT_GRADIENT_ANALYTIC;
 }
 
+/* evaluate_raw with the problem's gradients into rs->df, rs->dg */
+static int evaluate_gradient(run_state *rs, const double *u_in, double f[2], double *g) {
+  double u[LHD_OPT_MAX_VARIABLES], df[2 * LHD_OPT_MAX_VARIABLES];
+  double dg[LHD_OPT_MAX_CONSTRAINTS * LHD_OPT_MAX_VARIABLES];
+  const lhd_opt_problem *p = rs->p;
+  size_t n = p->n;
+  for (size_t i = 0; i < n; i++) u[i] = fmin(fmax(u_in[i], p->lower[i]), p->upper[i]);
+  int status = p->gradient(p->ctx, u, f, g, df, dg);
+  if (status) {
+    f[0] = f[1] = BAD_OBJECTIVE;
+    for (size_t j = 0; j < p->n_constraints; j++) g[j] = BAD_CONSTRAINT;
+    memset(df, 0, sizeof df);
+    memset(dg, 0, sizeof dg);
+  }
+  for (int k = 0; k < 2; k++) memcpy(rs->df[k], df + (size_t)k * n, n * sizeof *df);
+  for (size_t j = 0; j < p->n_constraints; j++) memcpy(rs->dg[j], dg + j * n, n * sizeof *dg);
+  rs->evaluations++;
+  if (rs->s->record) rs->s->record(rs->s->record_user, rs->run, u, f, g, status);
+  return status;
+}
+
+/* The point u evaluated (with its gradients when `grad` and they come from the problem). */
+static void ensure_point_for(run_state *rs, const double *u, int grad) {
+  size_t n = rs->p->n;
+  int same = rs->have && !memcmp(rs->u, u, n * sizeof *u);
+  if (same && (rs->have_grad || !grad || !analytic(rs))) return;
+  memcpy(rs->u, u, n * sizeof *u);
+  rs->have = 1;
+  rs->have_grad = grad && analytic(rs);
+  rs->status = rs->have_grad ? evaluate_gradient(rs, u, rs->f, rs->g)
+                             : evaluate_raw(rs, u, rs->f, rs->g);
+}
+
+static void ensure_point(run_state *rs, const double *u) { ensure_point_for(rs, u, 0); }
+
 /* Central differences of f and g at the cached point; a step that leaves the box is
- * replaced by a one-sided difference. */
+ * replaced by a one-sided difference (or the problem's gradients at the point). */
 static void ensure_gradient(run_state *rs) {
   if (rs->have_grad) return;
+  if (analytic(rs)) {
+    double u[LHD_OPT_MAX_VARIABLES];
+    memcpy(u, rs->u, rs->p->n * sizeof *u);
+    rs->have = 0;
+    ensure_point_for(rs, u, 1);
+    return;
+  }
   const lhd_opt_problem *p = rs->p;
   size_t n = p->n, m = p->n_constraints;
   double up[LHD_OPT_MAX_VARIABLES], fp[2], fm[2], gp[LHD_OPT_MAX_CONSTRAINTS],
@@ -112,7 +166,7 @@ static void ensure_gradient(run_state *rs) {
 static double nlopt_objective(unsigned n, const double *u, double *grad, void *data) {
   run_state *rs = data;
   if (stopped(rs)) nlopt_force_stop(rs->opt);
-  ensure_point(rs, u);
+  ensure_point_for(rs, u, grad != NULL);
   if (grad) {
     ensure_gradient(rs);
     memcpy(grad, rs->df[rs->objective], n * sizeof *grad);
@@ -124,7 +178,7 @@ static double nlopt_objective(unsigned n, const double *u, double *grad, void *d
 static void nlopt_constraints(unsigned m, double *result, unsigned n, const double *u,
                               double *grad, void *data) {
   run_state *rs = data;
-  ensure_point(rs, u);
+  ensure_point_for(rs, u, grad != NULL);
   size_t mc = rs->p->n_constraints;
   for (size_t j = 0; j < mc; j++) result[j] = rs->g[j];
   int other = 1 - rs->objective;

@@ -274,6 +274,8 @@ static int check(const lhd_vehicle *v) {
   for (size_t i = 0; i < v->n_operating_forces; i++)
     if (!body_ok(v, v->operating_forces[i].body, 0)) return LHD_EINVAL;
   if (v->seat_body >= 0 && !body_ok(v, v->seat_body, 0)) return LHD_EINVAL;
+  if (v->seat_body >= 0 && v->seat_base_body >= 0 && !body_ok(v, v->seat_base_body, 0))
+    return LHD_EINVAL;
   return LHD_OK;
 }
 
@@ -298,6 +300,13 @@ int lhd_vehicle_yaml_write(FILE *out, const lhd_vehicle *v, const char *note) {
     fprintf(out, "seat:\n  body: %s\n", v->bodies[v->seat_body].name);
     put_value(&w, 2, "point", "seat", v->seat_point_m, 3);
     put_value(&w, 2, "yaw_deg", "seat", &v->seat_yaw_deg, 1);
+    if (v->seat_base_body >= 0) {
+      fprintf(out, "  base:\n    body: %s\n", v->bodies[v->seat_base_body].name);
+      put_value(&w, 4, "point", "seat.base", v->seat_base_point_m, 3);
+      put_item_source(&w, 4, "seat.base");
+    }
+    if (v->seat_operator_mass_kg > 0.0)
+      put_value(&w, 2, "operator_mass_kg", "seat", &v->seat_operator_mass_kg, 1);
     put_item_source(&w, 2, "seat");
   }
   put_operating_forces(&w);

@@ -9,27 +9,44 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "column_csv_impl.h"
 #include "lhd_error.h"
+#include "yaml_reader_impl.h"
 
 enum { COL_T, COL_AX, COL_AY, COL_AZ, N_COLS };
 static const char *const col_names[N_COLS] = {"t", "ax", "ay", "az"};
-/* The same columns with their units, as lhdopt simulate writes them in timeseries.csv. */
-static const char *const col_aliases[N_COLS] = {"t_s", "ax_m_per_s2", "ay_m_per_s2",
-                                                "az_m_per_s2"};
 
-/* Case-insensitive comparison of the header cell b[0..len) with name. */
-static bool header_is(const char *b, size_t len, const char *name) {
-  if (len != strlen(name)) return false;
+/* Standard gravity, m/s^2 per g (ISO 80000-3). */
+#define G_M_S2 9.80665
+
+/* Unit suffixes a header name may carry; "_s" only on t, the others only on ax, ay, az. */
+typedef struct {
+  const char *suffix;
+  enum lhd_accel_unit unit; /* LHD_ACCEL_UNIT_AUTO for the time suffix */
+} unit_suffix;
+static const unit_suffix suffixes[] = {{"", LHD_ACCEL_UNIT_AUTO},
+                                       {"_m_per_s2", LHD_ACCEL_UNIT_M_S2},
+                                       {"_m_s2", LHD_ACCEL_UNIT_M_S2},
+                                       {"_g", LHD_ACCEL_UNIT_G},
+                                       {"_s", LHD_ACCEL_UNIT_AUTO}};
+
+static const char *unit_name(enum lhd_accel_unit u) { return u == LHD_ACCEL_UNIT_G ? "g" : "m/s2"; }
+
+/* Case-insensitive comparison of the header cell b[0..len) with name + suffix. */
+static bool header_is(const char *b, size_t len, const char *name, const char *suffix) {
+  size_t nl = strlen(name), sl = strlen(suffix);
+  if (len != nl + sl) return false;
   for (size_t i = 0; i < len; i++)
-    if (tolower((unsigned char)b[i]) != name[i]) return false;
+    if (tolower((unsigned char)b[i]) != (i < nl ? name[i] : suffix[i - nl])) return false;
   return true;
 }
 
 /* One parsed data row. */
 typedef struct {
-  double v[N_COLS];       /* t (if used), ax, ay, az */
+  double v[N_COLS];       /* t (if used), ax, ay, az (m/s^2) */
   size_t line;            /* its line number */
   size_t col[N_COLS];     /* 1-based character column of each cell */
+  bool missing;           /* a needed cell is empty (gap modes only) */
 } row;
 
 /* Bytes read from the file at a time (the reader's own buffer; the FILE is unbuffered). */
@@ -44,15 +61,29 @@ struct lhd_accel_csv {
   size_t len;          /* its length in bytes */
   size_t cap;          /* capacity of buf */
   size_t line;         /* number of the last line read */
+  char sep;            /* cell separator */
   size_t n_fields;     /* cells per row (header) */
   long index[N_COLS];  /* field index of each column, -1 if absent */
+  double scale[N_COLS]; /* factor to m/s^2 (s for t) of each column */
+  enum lhd_accel_unit unit;  /* of the bare columns */
+  enum lhd_accel_gaps gaps;
   bool use_t;          /* time from the t column */
   double rate_hz;
   double t0, dt;       /* first time, nominal step */
-  double t_prev;       /* previous time */
+  double t_prev;       /* time of the last complete row */
   row pending[2];      /* rows read ahead by open */
   size_t n_pending, next_pending;
-  size_t rows;         /* rows delivered */
+  bool have_prev;      /* prev holds the last complete row */
+  row prev;
+  row held;            /* a complete row after a gap, delivered after the fill or the break */
+  bool have_held;
+  size_t fill_total, fill_done; /* interpolation of fill_total - 1 samples before held */
+  size_t missing_run;  /* empty-cell rows since prev, without a t column */
+  size_t missing_line; /* line of the first of them */
+  bool break_next;     /* split: the next sample starts a new segment */
+  size_t segment;      /* segment of the samples last delivered */
+  size_t gaps_seen, missing_samples, first_gap_line;
+  size_t rows;         /* samples delivered */
   int failed;          /* sticky error status */
   lhd_diag failed_diag;
 };
@@ -143,10 +174,11 @@ static int parse_header(lhd_accel_csv *r, lhd_diag *diag) {
   const char *s = r->buf;
   if ((unsigned char)s[0] == 0xEF && (unsigned char)s[1] == 0xBB && (unsigned char)s[2] == 0xBF)
     s += 3; /* UTF-8 byte-order mark */
+  r->sep = lhd_column_csv_separator(s);
   size_t field = 0;
   for (int c = 0; c < N_COLS; c++) r->index[c] = -1;
   for (const char *p = s;; field++) {
-    const char *e = strchr(p, ',');
+    const char *e = strchr(p, r->sep);
     if (!e) e = p + strlen(p);
     const char *b = p, *end = e;
     trim(&b, &end);
@@ -156,12 +188,28 @@ static int parse_header(lhd_accel_csv *r, lhd_diag *diag) {
     }
     size_t len = (size_t)(end - b);
     for (int c = 0; c < N_COLS; c++) {
-      if (!header_is(b, len, col_names[c]) && !header_is(b, len, col_aliases[c])) continue;
+      size_t k = 0, n_suffixes = sizeof suffixes / sizeof *suffixes;
+      /* "_s" names t only; the acceleration suffixes name ax, ay, az only */
+      while (k < n_suffixes &&
+             !((k == 0 || (c == COL_T) == (k == n_suffixes - 1)) &&
+               header_is(b, len, col_names[c], suffixes[k].suffix)))
+        k++;
+      if (k == n_suffixes) continue;
+      size_t col = (size_t)(b - r->buf) + 1;
       if (r->index[c] >= 0) {
-        lhd_diag_set_at(diag, r->path, r->line, (size_t)(b - r->buf) + 1, "duplicate column '%s'",
-                        col_names[c]);
+        lhd_diag_set_at(diag, r->path, r->line, col, "duplicate column '%s'", col_names[c]);
         return LHD_EPARSE;
       }
+      enum lhd_accel_unit u = suffixes[k].unit;
+      if (c != COL_T && u != LHD_ACCEL_UNIT_AUTO && r->unit != LHD_ACCEL_UNIT_AUTO &&
+          u != r->unit) {
+        lhd_diag_set_at(diag, r->path, r->line, col,
+                        "column '%.*s' is in %s but --unit says %s", (int)len, b, unit_name(u),
+                        unit_name(r->unit));
+        return LHD_EPARSE;
+      }
+      if (u == LHD_ACCEL_UNIT_AUTO) u = r->unit;
+      r->scale[c] = c != COL_T && u == LHD_ACCEL_UNIT_G ? G_M_S2 : 1.0;
       r->index[c] = (long)field;
     }
     if (*e == '\0') break;
@@ -185,13 +233,14 @@ static int parse_header(lhd_accel_csv *r, lhd_diag *diag) {
   return LHD_OK;
 }
 
-/* Parse r->buf as a data row. */
+/* Parse r->buf as a data row. An empty cell is an error, or (gap modes) marks the row missing. */
 static int parse_row(lhd_accel_csv *r, row *out, lhd_diag *diag) {
   size_t field = 0;
   const char *p = r->buf, *lim = r->buf + r->len;
   out->line = r->line;
+  out->missing = false;
   for (;; field++) {
-    const char *e = memchr(p, ',', (size_t)(lim - p));
+    const char *e = memchr(p, r->sep, (size_t)(lim - p));
     if (!e) e = lim;
     if (field < r->n_fields) {
       for (int c = 0; c < N_COLS; c++) {
@@ -201,11 +250,16 @@ static int parse_row(lhd_accel_csv *r, row *out, lhd_diag *diag) {
         size_t col = (size_t)(b - r->buf) + 1;
         out->col[c] = col;
         if (b == end) {
-          lhd_diag_set_at(diag, r->path, r->line, col, "column '%s': empty cell", col_names[c]);
+          if (r->gaps != LHD_ACCEL_GAPS_ERROR) {
+            out->missing = true;
+            continue;
+          }
+          lhd_diag_set_at(diag, r->path, r->line, col,
+                          "column '%s': empty cell (a missing sample? see --gaps)", col_names[c]);
           return LHD_EPARSE;
         }
-        /* strtod straight on the line: it stops at the ',' (or the trimmed blanks, or the
-           NUL) that ends the cell, so a number of any length is read without a copy */
+        /* strtod straight on the line: it stops at the separator (or the trimmed blanks, or
+           the NUL) that ends the cell, so a number of any length is read without a copy */
         char *stop;
         double v = strtod(b, &stop);
         if (stop != end) {
@@ -214,13 +268,13 @@ static int parse_row(lhd_accel_csv *r, row *out, lhd_diag *diag) {
                           end - b > 40 ? "..." : "");
           return LHD_EPARSE;
         }
-        if (!isfinite(v)) {
+        if (!isfinite(v) || !isfinite(v * r->scale[c])) {
           lhd_diag_set_at(diag, r->path, r->line, col, "column '%s': not a finite number: '%.*s%s'",
                           col_names[c], (int)(end - b > 40 ? 40 : end - b), b,
                           end - b > 40 ? "..." : "");
           return LHD_EPARSE;
         }
-        out->v[c] = v;
+        out->v[c] = v * r->scale[c];
       }
     }
     if (e == lim) break;
@@ -246,23 +300,44 @@ static int next_row(lhd_accel_csv *r, row *out, lhd_diag *diag) {
   }
 }
 
-/* Check the time of a row against the previous one. */
-static int check_time(lhd_accel_csv *r, const row *w, lhd_diag *diag) {
+/* A data row for open, which fixes the step from the first two: they must be complete. */
+static int next_complete_row(lhd_accel_csv *r, row *out, lhd_diag *diag) {
+  int rc = next_row(r, out, diag);
+  if (rc == 1 && out->missing) {
+    lhd_diag_set_at(diag, r->path, out->line, 1,
+                    "an empty cell in the first two data rows, which fix the time step");
+    return LHD_EPARSE;
+  }
+  return rc;
+}
+
+/* Samples from the previous complete row to w (1 without a gap), from the t column. */
+static int time_steps(lhd_accel_csv *r, const row *w, size_t *steps, lhd_diag *diag) {
   double t = w->v[COL_T], step = t - r->t_prev;
   if (!(step > 0.0)) {
     lhd_diag_set_at(diag, r->path, w->line, w->col[COL_T],
                     "column 't': time not increasing: %.9g s after %.9g s", t, r->t_prev);
     return LHD_EPARSE;
   }
-  if (fabs(step - r->dt) > LHD_ACCEL_CSV_STEP_TOLERANCE * r->dt) {
+  double k = round(step / r->dt);
+  bool whole = k >= 1.0 && fabs(step - k * r->dt) <= LHD_ACCEL_CSV_STEP_TOLERANCE * r->dt;
+  if (!whole || (k > 1.0 && r->gaps == LHD_ACCEL_GAPS_ERROR)) {
     lhd_diag_set_at(
         diag, r->path, w->line, w->col[COL_T],
         "column 't': uneven time step %.9g s (t = %.9g s) where the first step is %.9g s "
-        "(tolerance %g %%; a missing sample?)",
-        step, t, r->dt, 100.0 * LHD_ACCEL_CSV_STEP_TOLERANCE);
+        "(tolerance %g %%; %s)",
+        step, t, r->dt, 100.0 * LHD_ACCEL_CSV_STEP_TOLERANCE,
+        whole ? "missing samples: see --gaps" : "not a whole number of steps");
     return LHD_EPARSE;
   }
-  r->t_prev = t;
+  if (k > 1e9 || (r->gaps == LHD_ACCEL_GAPS_INTERPOLATE && k > LHD_ACCEL_CSV_FILL_MAX + 1.0)) {
+    lhd_diag_set_at(diag, r->path, w->line, w->col[COL_T],
+                    "column 't': a gap of %.9g s (%.0f samples) is too long to fill in (at most "
+                    "%d; --gaps split cuts the log there instead)",
+                    step, k - 1.0, LHD_ACCEL_CSV_FILL_MAX);
+    return LHD_EPARSE;
+  }
+  *steps = (size_t)k;
   return LHD_OK;
 }
 
@@ -276,8 +351,18 @@ static int fail(lhd_accel_csv *r, int rc, lhd_diag *diag) {
 
 int lhd_accel_csv_open(const char *path, const lhd_accel_csv_options *options,
                        lhd_accel_csv **out, lhd_diag *diag) {
+  return lhd_accel_csv_open_with(path, options, NULL, out, diag);
+}
+
+int lhd_accel_csv_open_with(const char *path, const lhd_accel_csv_options *options,
+                            const lhd_accel_csv_reading *reading, lhd_accel_csv **out,
+                            lhd_diag *diag) {
+  static const lhd_accel_csv_reading defaults = {LHD_ACCEL_UNIT_AUTO, LHD_ACCEL_GAPS_ERROR};
+  if (!reading) reading = &defaults;
   if (!path || !options || !out || !isfinite(options->rate_hz) || options->rate_hz < 0.0 ||
-      !isfinite(options->min_rate_hz) || options->min_rate_hz < 0.0) {
+      !isfinite(options->min_rate_hz) || options->min_rate_hz < 0.0 ||
+      (unsigned)reading->unit > LHD_ACCEL_UNIT_G ||
+      (unsigned)reading->gaps > LHD_ACCEL_GAPS_SPLIT) {
     lhd_diag_set_at(diag, path ? path : "(null)", 0, 0, "invalid reader options");
     return LHD_EINVAL;
   }
@@ -295,6 +380,8 @@ int lhd_accel_csv_open(const char *path, const lhd_accel_csv_options *options,
   strcpy(r->path, path);
   r->use_t = !(options->rate_hz > 0.0);
   r->rate_hz = options->rate_hz;
+  r->unit = reading->unit;
+  r->gaps = reading->gaps;
   int rc;
   r->file = fopen(path, "r");
   if (!r->file) {
@@ -323,7 +410,7 @@ int lhd_accel_csv_open(const char *path, const lhd_accel_csv_options *options,
   if ((rc = parse_header(r, diag)) != LHD_OK) goto error;
   if (r->use_t) {
     for (size_t i = 0; i < 2; i++) {
-      rc = next_row(r, &r->pending[i], diag);
+      rc = next_complete_row(r, &r->pending[i], diag);
       if (rc < 0) goto error;
       if (rc == 0) {
         lhd_diag_set_at(diag, path, r->line + 1, 1,
@@ -343,7 +430,6 @@ int lhd_accel_csv_open(const char *path, const lhd_accel_csv_options *options,
       rc = LHD_EPARSE;
       goto error;
     }
-    r->t_prev = w1->v[COL_T];
     r->rate_hz = 1.0 / r->dt;
     if (!isfinite(r->rate_hz)) { /* a step below 1 / DBL_MAX (5.6e-309 s) */
       lhd_diag_set_at(diag, path, w1->line, w1->col[COL_T],
@@ -370,6 +456,104 @@ double lhd_accel_csv_rate(const lhd_accel_csv *reader) { return reader ? reader-
 
 size_t lhd_accel_csv_rows(const lhd_accel_csv *reader) { return reader ? reader->rows : 0; }
 
+size_t lhd_accel_csv_segment(const lhd_accel_csv *reader) { return reader ? reader->segment : 0; }
+
+void lhd_accel_csv_gap_info(const lhd_accel_csv *reader, lhd_accel_csv_gaps_seen *out) {
+  if (!out) return;
+  memset(out, 0, sizeof *out);
+  if (!reader) return;
+  out->gaps = reader->gaps_seen;
+  out->missing_samples = reader->missing_samples;
+  out->segments = reader->segment + 1;
+  out->first_gap_line = reader->first_gap_line;
+}
+
+/* A gap of `missing` samples before row w: count it and set up the fill or the break. */
+static void gap_before(lhd_accel_csv *r, const row *w, size_t missing, size_t line) {
+  r->gaps_seen++;
+  r->missing_samples += missing;
+  if (!r->first_gap_line) r->first_gap_line = line;
+  r->held = *w;
+  r->have_held = true;
+  if (r->gaps == LHD_ACCEL_GAPS_INTERPOLATE) {
+    r->fill_total = missing + 1;
+    r->fill_done = 0;
+  } else {
+    r->break_next = true;
+  }
+}
+
+/* The next sample into *w: 1 a sample, 0 end of file, or an error; split: 2 when the next
+ * sample starts a new segment (nothing delivered). */
+static int next_sample(lhd_accel_csv *r, row *w, lhd_diag *diag) {
+  for (;;) {
+    if (r->have_held && r->fill_total) {
+      if (++r->fill_done < r->fill_total) { /* linear between prev and held */
+        double u = (double)r->fill_done / (double)r->fill_total;
+        for (int c = COL_AX; c < N_COLS; c++)
+          w->v[c] = r->prev.v[c] + u * (r->held.v[c] - r->prev.v[c]);
+        return 1;
+      }
+      r->fill_total = 0;
+    }
+    if (r->have_held) {
+      if (r->break_next) {
+        r->break_next = false;
+        return 2;
+      }
+      r->have_held = false;
+      *w = r->prev = r->held;
+      r->have_prev = true;
+      return 1;
+    }
+    row x;
+    if (r->next_pending < r->n_pending) {
+      x = r->pending[r->next_pending++];
+    } else {
+      int rc = next_row(r, &x, diag);
+      if (rc <= 0) {
+        if (rc == 0 && r->missing_run) { /* missing samples at the end: nothing to bridge to */
+          r->gaps_seen++;
+          r->missing_samples += r->missing_run;
+          if (!r->first_gap_line) r->first_gap_line = r->missing_line;
+          r->missing_run = 0;
+        }
+        return rc;
+      }
+    }
+    if (x.missing) {
+      if (!r->use_t && !r->missing_run++) r->missing_line = x.line;
+      else if (r->use_t && !r->missing_line) r->missing_line = x.line;
+      continue;
+    }
+    size_t steps = 1 + r->missing_run;
+    if (r->use_t && r->have_prev) {
+      int rc = time_steps(r, &x, &steps, diag);
+      if (rc) return rc;
+    }
+    size_t line = r->missing_line ? r->missing_line : x.line;
+    r->missing_run = 0;
+    r->missing_line = 0;
+    if (r->use_t) r->t_prev = x.v[COL_T];
+    if (!r->have_prev) { /* missing samples before the first complete row are dropped */
+      if (steps > 1 || line != x.line) {
+        r->gaps_seen++;
+        r->missing_samples += steps - 1;
+        if (!r->first_gap_line) r->first_gap_line = line;
+      }
+      *w = r->prev = x;
+      r->have_prev = true;
+      return 1;
+    }
+    if (steps > 1) {
+      gap_before(r, &x, steps - 1, line);
+      continue;
+    }
+    *w = r->prev = x;
+    return 1;
+  }
+}
+
 int lhd_accel_csv_read(lhd_accel_csv *reader, double *ax, double *ay, double *az, size_t max,
                        size_t *count, lhd_diag *diag) {
   if (!reader || !count || max == 0 || !ax || !ay || !az) return LHD_EINVAL;
@@ -377,34 +561,31 @@ int lhd_accel_csv_read(lhd_accel_csv *reader, double *ax, double *ay, double *az
   lhd_diag local;
   if (!diag) diag = &local; /* the reader keeps the message of a failure */
   if (reader->failed) {
-    if (diag) *diag = reader->failed_diag;
+    *diag = reader->failed_diag;
     return reader->failed;
   }
   size_t n = 0;
   while (n < max) {
     row w;
-    if (reader->next_pending < reader->n_pending) {
-      w = reader->pending[reader->next_pending++];
-    } else {
-      int rc = next_row(reader, &w, diag);
-      if (rc < 0) {
-        *count = n;
-        return fail(reader, rc, diag);
-      }
-      if (rc == 0) {
-        if (reader->rows + n == 0) { /* header only (possible with a given rate) */
-          lhd_diag_set_at(diag, reader->path, reader->line + 1, 1, "no data rows");
-          return fail(reader, LHD_EPARSE, diag);
-        }
+    int rc = next_sample(reader, &w, diag);
+    if (rc == 2) {
+      if (n > 0) { /* deliver this segment's samples first; the break is taken next call */
+        reader->break_next = true;
         break;
       }
-      if (reader->use_t) {
-        rc = check_time(reader, &w, diag);
-        if (rc < 0) {
-          *count = n;
-          return fail(reader, rc, diag);
-        }
+      reader->segment++;
+      continue;
+    }
+    if (rc < 0) {
+      *count = n;
+      return fail(reader, rc, diag);
+    }
+    if (rc == 0) {
+      if (reader->rows + n == 0) { /* header only (possible with a given rate) */
+        lhd_diag_set_at(diag, reader->path, reader->line + 1, 1, "no data rows");
+        return fail(reader, LHD_EPARSE, diag);
       }
+      break;
     }
     ax[n] = w.v[COL_AX];
     ay[n] = w.v[COL_AY];
@@ -423,4 +604,62 @@ void lhd_accel_csv_close(lhd_accel_csv *reader) {
   free(reader->buf);
   free(reader->path);
   free(reader);
+}
+
+int lhd_accel_tasks_load(const char *path, lhd_accel_task **tasks, size_t *n, lhd_diag *diag) {
+  if (tasks) *tasks = NULL;
+  if (n) *n = 0;
+  if (!path || !tasks || !n) return LHD_EINVAL;
+  static const char *const top_keys[] = {"tasks", NULL}, *const task_keys[] = {"log", "hours",
+                                                                              NULL};
+  lhd_yaml_reader r;
+  lhd_yaml_cursor root, list;
+  int status = lhd_yaml_reader_open(&r, path, diag, &root);
+  if (status) {
+    lhd_yaml_reader_close(&r);
+    return status;
+  }
+  size_t count = 0;
+  status = lhd_yaml_expect_mapping(&r, &root, top_keys);
+  if (!status) status = lhd_yaml_child(&r, &root, "tasks", true, &list);
+  if (!status) status = lhd_yaml_expect_sequence(&r, &list, &count);
+  if (!status && count == 0) status = lhd_yaml_error(&r, &list, "give at least one task");
+  lhd_accel_task *t = status ? NULL : calloc(count, sizeof *t);
+  if (!status && !t) {
+    lhd_diag_set(diag, "out of memory reading %s", path);
+    status = LHD_ENOMEM;
+  }
+  const char *slash = strrchr(path, '/');
+  int dir_len = slash ? (int)(slash - path) : 1;
+  const char *dir = slash ? path : ".";
+  for (size_t i = 0; !status && i < count; i++) {
+    lhd_yaml_cursor item, log, hours;
+    char rel[LHD_ACCEL_TASK_PATH_MAX];
+    status = lhd_yaml_item(&r, &list, i, &item);
+    if (!status) status = lhd_yaml_expect_mapping(&r, &item, task_keys);
+    if (!status) status = lhd_yaml_child(&r, &item, "log", true, &log);
+    if (!status) status = lhd_yaml_string(&r, &log, rel, sizeof rel);
+    if (!status) {
+      int len = rel[0] == '/' ? snprintf(t[i].log, sizeof t[i].log, "%s", rel)
+                              : snprintf(t[i].log, sizeof t[i].log, "%.*s/%s", dir_len, dir, rel);
+      if (len < 0 || (size_t)len >= sizeof t[i].log)
+        status = lhd_yaml_error(&r, &log, "log path too long");
+    }
+    if (!status) status = lhd_yaml_child(&r, &item, "hours", false, &hours);
+    if (!status && hours.node) {
+      status = lhd_yaml_positive(&r, &hours, &t[i].hours);
+      if (!status && t[i].hours > 24.0)
+        status = lhd_yaml_error(&r, &hours, "hours must be at most 24, found %g", t[i].hours);
+    }
+    t[i].line = (size_t)item.line;
+    t[i].col = (size_t)item.col;
+  }
+  lhd_yaml_reader_close(&r);
+  if (status) {
+    free(t);
+    return status;
+  }
+  *tasks = t;
+  *n = count;
+  return LHD_OK;
 }

@@ -59,24 +59,38 @@ int lhd_sensitivity_file_load(const char *path, const lhd_study *study,
 
 #define LHD_RETROFIT_MAX_SEATS 32
 #define LHD_RETROFIT_MAX_TEST_MASSES 8
+/* Longest path of a catalogue seat's transmissibility curve as written, with its NUL. */
+#define LHD_RETROFIT_PATH_MAX 512
 
 /* How a seat suspension's vertical spring follows the suspended mass: a mechanical spring keeps
  * its rate; an air spring re-levels (its pressure follows the load), so its rate scales with the
  * mass and the natural frequency stays. The damper keeps its coefficient in both. */
 enum lhd_seat_type { LHD_SEAT_MECHANICAL, LHD_SEAT_AIR };
 
+/* A catalogue seat. Its vertical suspension is given as kz and cz, as a natural frequency and
+ * damping ratio at a mass, or as a measured transmissibility curve (`transmissibility`, a CSV
+ * `freq_hz,transmissibility`, with the test mass `mass_kg`) to which kz and cz are fitted by
+ * lhd_seat_fit (core/lhd_seat_fit.h); a fit with a large error is kept, with its error. */
 typedef struct {
   char name[LHD_NAME_MAX];
   enum lhd_seat_type type;
   double kz_N_per_m, cz_N_s_per_m; /* vertical spring and damper of the seat suspension, at
                                       rated_mass_kg for an air seat */
-  double rated_mass_kg;            /* the suspended mass the vendor's data refer to, kg (0: not
-                                      given; required for an air seat) */
-  double natural_frequency_hz;     /* as the vendor gave it, Hz (0: kz, cz were given) */
-  double damping_ratio;            /* as the vendor gave it, 1 (0: kz, cz were given) */
+  double rated_mass_kg;            /* the suspended mass the vendor's data refer to (a curve's
+                                      test mass), kg (0: not given; required for an air seat) */
+  double natural_frequency_hz;     /* as the vendor gave it or as fitted to the curve, Hz (0: kz,
+                                      cz were given) */
+  double damping_ratio;            /* as the vendor gave it or as fitted, 1 (0: kz, cz were
+                                      given) */
   double kx_N_per_m, cx_N_s_per_m; /* fore-aft isolator (0: keep the vehicle's) */
   double ky_N_per_m, cy_N_s_per_m; /* lateral isolator (0: keep the vehicle's) */
   double stroke_m;                 /* its free travel (0: keep the vehicle's) */
+  char transmissibility_path[LHD_RETROFIT_PATH_MAX]; /* the fitted curve's file as written
+                                      (relative to the study file), "" when none */
+  double fit_rms_error;            /* r.m.s. relative error of the fitted |T|, 1 (0: no fit) */
+  double fit_max_error;            /* largest relative error, 1 */
+  size_t fit_points;               /* points of the curve */
+  int lockable;                    /* 1: the fore-aft and lateral isolators can be locked */
 } lhd_retrofit_seat;
 
 typedef struct {

@@ -11,6 +11,10 @@
  *  - the acceleration of every body's CG (the scenario's payload merged in, as the model
  *    assembles it) and of the seat pad (lhd_body_response.h): weighted r.m.s. by the covariance
  *    path, unweighted r.m.s. in the 0.4-100 Hz band from the PSD (50 points per decade).
+ * When the vehicle's seat has a base point (seat.base) the run also gives the seat's
+ * transmission on the machine (lhd_seat_transmission.h, by the ensemble's method): per scenario
+ * the weighted r.m.s. at the seat pad and at the base, their ratio SEAT per axis and the day's
+ * SEAT, and with the PSD tables the PSDs at both points and |T(f)| on the same grid.
  * A scenario that fails is recorded and the others go on. It prints nothing and writes no
  * files; the results do not depend on the thread count.
  */
@@ -23,6 +27,7 @@
 #include "lhd_error.h"
 #include "lhd_response.h"
 #include "lhd_run.h"
+#include "lhd_seat_transmission.h"
 #include "lhd_study_file.h"
 
 #ifdef __cplusplus
@@ -37,8 +42,8 @@ extern "C" {
 
 typedef struct {
   lhd_run_control control;          /* threads across scenarios; progress ("seat PSD of
-                                       scenario 2 of 5"); stop flag, read between scenarios
-                                       after the ensemble evaluation */
+                                       scenario 2 of 5", "seat transmission"); stop flag,
+                                       read between scenarios after the ensemble evaluation */
   enum lhd_response_method method;  /* of the ensemble evaluation */
   int psd;                          /* non-zero: the seat PSD tables */
   int bodies;                       /* non-zero: the body-response table */
@@ -67,6 +72,12 @@ typedef struct {
                                      LHD_OK */
   int *point_status;        /* [n_scenarios] LHD_OK, the scenario's own status when it failed,
                                or why a point failed */
+  /* seat transmission (the vehicle's seat has a base point; else has_transmission is 0 and
+     transmission zero) */
+  int has_transmission;
+  lhd_seat_transmission_ensemble transmission; /* per scenario and the day: weighted r.m.s.
+                               m/s^2, SEAT; with options.psd the PSDs (m/s^2)^2/Hz and |T| on
+                               psd_freq_hz, else no grid */
 } lhd_response_run_result;
 
 /* Run the response of `study`. options may be NULL (covariance, default threads, no tables).

@@ -21,29 +21,64 @@
 extern "C" {
 #endif
 
-/* One seat suspension fitted to the machine, and how it does over the ensemble. */
+/* How a seat does over the ensemble: for one operator, or for the operator population. */
 typedef struct {
-  char name[LHD_NAME_MAX + 16];  /* "current seat", the catalogue name, or "optimal (NLOPT
-                                    CODE)" with ", vertical kept" when the current vertical
-                                    spring and damper were kept (lhd_retrofit_run) */
-  double kz_N_per_m, cz_N_s_per_m; /* vertical spring and damper, N/m, N s/m */
-  double kx_N_per_m, cx_N_s_per_m; /* fore-aft isolator, N/m, N s/m (0: the seat has none) */
-  double ky_N_per_m, cy_N_s_per_m; /* lateral isolator, N/m, N s/m (0: the seat has none) */
-  double stroke_m;               /* free travel, m */
-  int status;                    /* 0, or why the option could not be evaluated */
-  char reason[LHD_DIAG_TEXT_MAX];/* what failed (scenario, constraint, no stroke); "" if ok */
   double a8_m_s2;                /* EU daily exposure A(8), highest axis, m/s^2 */
-  double a8_change_percent;      /* against the current seat's A(8), % */
+  double a8_change_percent;      /* against the current seat's (same operator or population), % */
   double a8_vector_m_s2;         /* A(8) of the vector sum, m/s^2 */
   double a8_axis_m_s2[3];        /* A(8) per axis x, y, z with the seated-health factors
                                     (1.4 awx, 1.4 awy, awz), m/s^2 */
   size_t a8_axis;                /* the axis that sets a8_m_s2: 0 x, 1 y, 2 z */
   double vdv8_m_s175;            /* VDV(8) (Gaussian estimate), m/s^1.75 */
   double travel_m;               /* sigma x r.m.s. seat travel, worst scenario, m */
-  double travel_limit_m;         /* fraction_of_stroke x stroke, m */
-  int feasible;                  /* travel_m within travel_limit_m (to the optimizer's
-                                    feasibility tolerance 1e-6 of the limit) */
+  int feasible;                  /* travel_m within the option's travel_limit_m (to the
+                                    optimizer's feasibility tolerance 1e-6 of the limit) */
   lhd_wbv_eu_verdict eu;         /* EU action and limit values, hours to reach them */
+} lhd_retrofit_outcome;
+
+/* One operator of the population on a fitted seat. */
+typedef struct {
+  double mass_kg;                /* the operator's body mass, kg */
+  double weight;                 /* share in the population (normalized), 1 */
+  double kz_N_per_m;             /* the vertical rate under this operator (an air seat
+                                    re-levels), N/m */
+  double natural_frequency_hz;   /* of the seat suspension with this operator:
+                                    sqrt(kz / m) / 2 pi, m the mass it carries, Hz */
+  double damping_ratio;          /* cz / (2 sqrt(kz m)), 1 */
+  lhd_retrofit_outcome outcome;
+  double seat_value[3];          /* SEAT on the machine over the day (ISO 10326-1: weighted
+                                    seat-pad over weighted base r.m.s.), x y z, 1; NaN where
+                                    undefined or the vehicle's seat has no base point */
+} lhd_retrofit_operator;
+
+/* One seat suspension fitted to the machine, and how it does over the ensemble. */
+typedef struct {
+  char name[LHD_NAME_MAX + 16];  /* "current seat", the catalogue name, or "optimal (NLOPT
+                                    CODE)" with ", vertical kept" when the current vertical
+                                    spring and damper were kept (lhd_retrofit_run) */
+  int air;                       /* 1: an air seat (its vertical spring re-levels to each
+                                    operator), 0: mechanical (constant rate) */
+  int lockable;                  /* 1: its fore-aft and lateral isolators are locked in the
+                                    scenarios with seat_isolators: locked (rates back to the
+                                    current seat's there) */
+  double kz_N_per_m, cz_N_s_per_m; /* vertical spring and damper (under the vehicle file's
+                                    operator), N/m, N s/m */
+  double kx_N_per_m, cx_N_s_per_m; /* fore-aft isolator, N/m, N s/m (0: the seat has none) */
+  double ky_N_per_m, cy_N_s_per_m; /* lateral isolator, N/m, N s/m (0: the seat has none) */
+  double stroke_m;               /* free travel, m */
+  int status;                    /* 0, or why the option could not be evaluated */
+  char reason[LHD_DIAG_TEXT_MAX];/* what failed (scenario, constraint, no stroke); "" if ok */
+  double travel_limit_m;         /* fraction_of_stroke x stroke, m */
+  lhd_retrofit_outcome outcome;  /* over the population as the study's operator_objective
+                                    combines it (worst operator, or weighted mean); travel the
+                                    worst operator's; eu: the verdict of the operator with the
+                                    highest A(8) - the duty is to every worker. Without a
+                                    population, the vehicle file's operator. */
+  double seat_value[3];          /* SEAT on the machine over the day, x y z, 1 (the governing
+                                    operator's; NaN where undefined or without a base point) */
+  lhd_retrofit_operator operators[LHD_OPERATORS_MAX]; /* [n_operators] each operator alone */
+  size_t n_operators;            /* the study's population (0: none) */
+  size_t governing_operator;     /* the operator with the highest A(8) */
 } lhd_retrofit_option;
 
 typedef struct {

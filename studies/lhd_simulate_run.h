@@ -12,7 +12,9 @@
  * sample to the caller's sink as it is computed - nothing is stored, so the memory does not
  * grow with the duration - and evaluates the seat-pad acceleration like a measured log
  * (ISO 2631-1 seated health: x, y Wd, z Wk; r.m.s., peak, crest factor, VDV, MTVV), with the
- * daily exposure A(8) and VDV(8) the scenario's hours would give if they were all like the run.
+ * daily exposure A(8) and VDV(8) the scenario's hours would give if they were all like the run,
+ * and the ISO 2631-5:2018 spinal dose of the seat z acceleration (Dz of the run, its daily dose
+ * over the scenario's hours and the Annex C risk for the options' person; lhd_iso2631_5.h).
  *
  * Two steps, so that a caller can write what depends on the set-up (a CSV header naming the
  * end-stops and tyres) before the samples arrive. The results do not depend on the thread count
@@ -26,6 +28,7 @@
 #include <stdint.h>
 
 #include "lhd_error.h"
+#include "lhd_iso2631_5.h"
 #include "lhd_model.h"
 #include "lhd_profile.h"
 #include "lhd_run.h"
@@ -51,6 +54,8 @@ typedef struct {
   uint64_t seed;           /* road and operating-force seed */
   const char *study_path;  /* the file study and spec were read from, named in the message
                               about an incomplete simulation.bucket; may be NULL */
+  lhd_iso2631_5_person person; /* ISO 2631-5 Annex C inputs; years = 0 means
+                                  LHD_ISO2631_5_PERSON_DEFAULT */
 } lhd_simulate_run_options;
 
 struct lhd_simulate_run_state; /* the simulator and the road profile (internal) */
@@ -72,6 +77,7 @@ typedef struct {
   lhd_simulate_bucket bucket;      /* them, the load case's payload defaults filled in */
   double bucket_impulse_N_s;       /* one pass's impulse m sqrt(2 g h), N s (has_bucket) */
   double bucket_peak_N;            /* its half-sine peak, N (has_bucket) */
+  lhd_iso2631_5_person person;     /* the Annex C inputs used (defaults filled in) */
   lhd_simulate_config config;      /* what the simulator runs: duration s, rate Hz, warm-up s,
                                       maximum step s, end-stops (config.end_stops[e]), friction,
                                       tyre lift-off, speed m/s, force seed and scale, rtol and
@@ -109,6 +115,11 @@ typedef struct {
   double vector_sum_m_s2;      /* sqrt(sum (k_j aw_j)^2) of the run, seated-health k */
   lhd_wbv_exposure exposure;   /* A(8) m/s^2 and VDV(8) m/s^1.75 if the scenario's hours
                                   were all like this run */
+  lhd_iso2631_5_dose dose_z;   /* ISO 2631-5 dose of the run's seat z acceleration (gravity
+                                  excluded, so without the conditioning high-pass): Dz m/s^2,
+                                  peaks, t_m s */
+  lhd_iso2631_5_risk iso2631_5; /* its daily dose Dzd m/s^2 over the scenario's hours, Sd MPa,
+                                   R and P (setup->person) */
 } lhd_simulate_run_result;
 
 /* Run a prepared set-up once. Every output sample goes to `sink` (may be NULL) while the run
@@ -118,7 +129,9 @@ typedef struct {
  * Errors (diag: "scenario S: WHY (LHD_NAME)", WHY the simulator's reason - "CVODE failed at
  * t = ... s: CV_...", "stopped by the caller at t = ... s" for the sink or the stop flag):
  * LHD_EINVAL (NULL setup or out), LHD_EINTEGRATOR, LHD_ENUMERIC, LHD_EINTERRUPTED, LHD_ENOMEM;
- * and the exposure's errors ("exposure: MESSAGE"). On failure out->sim still tells how far the
+ * the exposure's errors ("exposure: MESSAGE"); LHD_ERANGE from the ISO 2631-5 dose (an output
+ * rate below LHD_ISO2631_5_MIN_RATE_HZ, "ISO 2631-5: ...") or Annex C (the career runs past the
+ * model's ages). On failure out->sim still tells how far the
  * run got (samples delivered, fail time and CVODE flag) and out holds no allocation. */
 int lhd_simulate_run_execute(lhd_simulate_run_setup *setup, const lhd_run_control *control,
                              lhd_simulate_sample_fn sink, void *sink_user,

@@ -5,9 +5,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "column_csv_impl.h"
+#include "design_variable_impl.h"
 #include "lhd_constants.h"
 #include "lhd_error.h"
 #include "lhd_sampling.h"
+#include "lhd_seat_fit.h"
 #include "lhd_seat_test.h"
 #include "yaml_reader_impl.h"
 
@@ -21,21 +24,6 @@ static int opt_positive(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const char
   int status = lhd_yaml_child(r, c, key, false, &v);
   if (status || !v.node) return status;
   return lhd_yaml_positive(r, &v, out);
-}
-
-/* An optional whole number in [min, max] (range written out in `range`), left unchanged when
- * absent; checked as a double so that the caller's cast to an integer type is defined. */
-static int opt_integer(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const char *key, double min,
-                       double max, const char *range, double *out) {
-  lhd_yaml_cursor v;
-  double x;
-  int status = lhd_yaml_child(r, c, key, false, &v);
-  if (status || !v.node) return status;
-  status = lhd_yaml_number(r, &v, &x);
-  if (!status && !(x >= min && x <= max && x == floor(x)))
-    status = lhd_yaml_error(r, &v, "%s must be an integer from %s", key, range);
-  if (!status) *out = x;
-  return status;
 }
 
 static int parse_axis(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const char *key, int *dir) {
@@ -66,8 +54,9 @@ static int parse_group(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lhd_v
                         out);
 }
 
-static int parse_variable(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lhd_vehicle *veh,
-                          const lhd_ensemble *ens, lhd_design_variable *var) {
+int lhd_yaml_design_variable(lhd_yaml_reader *r, const lhd_yaml_cursor *c,
+                             const lhd_vehicle *veh, const lhd_ensemble *ens,
+                             lhd_design_variable *var) {
   static const char *const keys[] = {"param", "lower", "upper", "scale", "source", NULL};
   lhd_yaml_cursor v, lo, scale;
   double baseline;
@@ -263,7 +252,7 @@ static int parse_variables(lhd_yaml_reader *r, const lhd_yaml_cursor *list, cons
   for (size_t i = 0; i < n && !status; i++) {
     lhd_yaml_cursor item;
     status = lhd_yaml_item(r, list, i, &item);
-    if (!status) status = parse_variable(r, &item, veh, p->ensemble, &p->vars[i]);
+    if (!status) status = lhd_yaml_design_variable(r, &item, veh, p->ensemble, &p->vars[i]);
     for (size_t j = 0; j < i && !status; j++)
       if (!strcmp(p->vars[i].param, p->vars[j].param)) {
         lhd_yaml_cursor param;
@@ -296,7 +285,7 @@ static int parse_constraints(lhd_yaml_reader *r, const lhd_yaml_cursor *root, co
 
 static int parse_optimizer(lhd_yaml_reader *r, const lhd_yaml_cursor *c, lhd_optimization *o) {
   static const char *const keys[] = {"algorithm", "starts", "seed", "max_evaluations",
-                                     "pareto_points", "method", "source", NULL};
+                                     "pareto_points", "method", "gradient", "source", NULL};
   lhd_yaml_cursor v;
   int status = lhd_yaml_expect_mapping(r, c, keys);
   if (!status) status = lhd_yaml_child(r, c, "algorithm", false, &v);
@@ -334,6 +323,13 @@ static int parse_optimizer(lhd_yaml_reader *r, const lhd_yaml_cursor *c, lhd_opt
       else if (!strcmp(name, "frequency")) o->problem.method = LHD_RESPONSE_FREQUENCY;
       else status = lhd_yaml_error(r, &v, "method must be covariance or frequency");
     }
+  }
+  if (!status) status = lhd_yaml_child(r, c, "gradient", false, &v);
+  if (!status && v.node) {
+    char name[24];
+    status = lhd_yaml_string(r, &v, name, sizeof name);
+    if (!status && lhd_opt_gradient_parse(name, &o->settings.gradient))
+      status = lhd_yaml_error(r, &v, "gradient must be analytic or finite_difference");
   }
   return status;
 }
@@ -408,9 +404,9 @@ int lhd_doe_file_load(const char *path, const lhd_study *st, lhd_doe *out, lhd_d
     }
   }
   double points = (double)d.points, seed = (double)d.seed, levels = 3;
-  if (!status) status = opt_integer(&r, &doe, "points", 1, 1e7, "1 to 1e7", &points);
-  if (!status) status = opt_integer(&r, &doe, "seed", 0, LHD_SEED_MAX, "0 to 2^53", &seed);
-  if (!status) status = opt_integer(&r, &doe, "levels", 1, 1000, "1 to 1000", &levels);
+  if (!status) status = lhd_yaml_opt_integer(&r, &doe, "points", 1, 1e7, "1 to 1e7", &points);
+  if (!status) status = lhd_yaml_opt_integer(&r, &doe, "seed", 0, LHD_SEED_MAX, "0 to 2^53", &seed);
+  if (!status) status = lhd_yaml_opt_integer(&r, &doe, "levels", 1, 1000, "1 to 1000", &levels);
   if (!status && d.method == LHD_DOE_SOBOL && d.problem.n_vars > LHD_SOBOL_MAX_DIM)
     status =
         lhd_yaml_error(&r, &doe, "a Sobol design takes at most %d variables", LHD_SOBOL_MAX_DIM);
@@ -426,16 +422,13 @@ int lhd_doe_file_load(const char *path, const lhd_study *st, lhd_doe *out, lhd_d
   return LHD_OK;
 }
 
-/* A non-negative integer option of a mapping, left unchanged when absent. */
+/* A count option of a mapping (min to 1e7), left unchanged when absent. */
 static int opt_count(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const char *key, double min,
                      size_t *out) {
-  lhd_yaml_cursor v;
-  int status = lhd_yaml_child(r, c, key, false, &v);
-  if (status || !v.node) return status;
-  double x;
-  status = lhd_yaml_number(r, &v, &x);
-  if (!status && (x != floor(x) || x < min || x > 1e7))
-    status = lhd_yaml_error(r, &v, "%s must be an integer from %g to 1e7", key, min);
+  char range[32];
+  snprintf(range, sizeof range, "%g to 1e7", min);
+  double x = (double)*out;
+  int status = lhd_yaml_opt_integer(r, c, key, min, 1e7, range, &x);
   if (!status) *out = (size_t)x;
   return status;
 }
@@ -548,12 +541,78 @@ static int parse_bounds(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const char
   return status;
 }
 
-/* A catalogue seat's vertical suspension as the vendor gives it: kz and cz, or the natural
- * frequency and damping ratio at a suspended mass (kz = m (2 pi fn)^2, cz = 2 zeta sqrt(kz m));
- * `type` mechanical (default) or air, which needs the mass its rates refer to. */
+/* `rel` seen from the directory of the study file `study` (as it is when absolute, or when the
+ * study file has no directory part); 0 when it does not fit in out[size]. */
+static int beside_study(const char *study, const char *rel, char *out, size_t size) {
+  const char *slash = strrchr(study, '/');
+  int len = rel[0] == '/' || !slash ? snprintf(out, size, "%s", rel)
+                                    : snprintf(out, size, "%.*s/%s", (int)(slash - study), study,
+                                               rel);
+  return len >= 0 && (size_t)len < size;
+}
+
+/* A catalogue seat given by its measured transmissibility curve (`transmissibility`: a CSV
+ * `freq_hz,transmissibility` beside the study file; `mass_kg`: the test mass it was measured
+ * with): kz, cz, the natural frequency and damping ratio fitted to it (core/lhd_seat_fit.h),
+ * the fit's error kept however large. The curve replaces the other ways of giving the rates. */
+static int parse_curve(lhd_yaml_reader *r, const lhd_yaml_cursor *item, const lhd_yaml_cursor *tr,
+                       lhd_retrofit_seat *seat) {
+  static const char *const replaced[] = {"kz", "cz", "natural_frequency_hz", "damping_ratio",
+                                          NULL};
+  static const lhd_column_csv_column columns[2] = {
+      {"freq_hz", LHD_COLUMN_POSITIVE, "freq_hz must be positive", 1},
+      {"transmissibility", LHD_COLUMN_POSITIVE, "transmissibility must be positive", 0},
+  };
+  lhd_yaml_cursor v;
+  int status = LHD_OK;
+  for (size_t i = 0; replaced[i] && !status; i++) {
+    status = lhd_yaml_child(r, item, replaced[i], false, &v);
+    if (!status && v.node)
+      status = lhd_yaml_error(r, &v, "%s does not go with transmissibility: the vertical spring "
+                              "and damper are fitted to the curve", replaced[i]);
+  }
+  if (!status) status = lhd_yaml_string(r, tr, seat->transmissibility_path,
+                                        sizeof seat->transmissibility_path);
+  if (!status) status = lhd_yaml_child(r, item, "mass_kg", true, &v);
+  if (!status) status = lhd_yaml_positive(r, &v, &seat->rated_mass_kg);
+  char file[4096];
+  if (!status && !beside_study(r->file, seat->transmissibility_path, file, sizeof file))
+    status = lhd_yaml_error(r, tr, "transmissibility: path too long");
+  if (status) return status;
+  double *values[2];
+  size_t n = 0;
+  lhd_diag detail;
+  status = lhd_column_csv_load(file, columns, 2, LHD_SEAT_FIT_MIN_POINTS, values, &n, &detail);
+  if (status == LHD_EIO)
+    return lhd_yaml_error(r, tr, "cannot read the transmissibility curve '%s'", file);
+  if (status) { /* the curve's own file:line:col */
+    if (r->diag) *r->diag = detail;
+    r->failed = true;
+    return status;
+  }
+  lhd_seat_fit_input in = {values[0], values[1], n, seat->rated_mass_kg, 0};
+  lhd_seat_fit_result fit;
+  status = lhd_seat_fit(&in, &fit, &detail);
+  free(values[0]);
+  free(values[1]);
+  if (status) return lhd_yaml_error(r, tr, "%s: %s", file, lhd_diag_text(&detail, status));
+  seat->kz_N_per_m = fit.k_N_per_m;
+  seat->cz_N_s_per_m = fit.c_N_s_per_m;
+  seat->natural_frequency_hz = fit.natural_frequency_hz;
+  seat->damping_ratio = fit.damping_ratio;
+  seat->fit_rms_error = fit.rms_error;
+  seat->fit_max_error = fit.max_error;
+  seat->fit_points = fit.points;
+  return LHD_OK;
+}
+
+/* A catalogue seat's vertical suspension as the vendor gives it: kz and cz, the natural
+ * frequency and damping ratio at a suspended mass (kz = m (2 pi fn)^2, cz = 2 zeta sqrt(kz m)),
+ * or a measured transmissibility curve (parse_curve); `type` mechanical (default) or air, which
+ * needs the mass its rates refer to. */
 static int parse_catalogue_rates(lhd_yaml_reader *r, const lhd_yaml_cursor *item,
                                  lhd_retrofit_seat *seat) {
-  lhd_yaml_cursor kz, fn, type;
+  lhd_yaml_cursor kz, fn, tr, type;
   int status = lhd_yaml_child(r, item, "type", false, &type);
   if (!status && type.node) {
     char name[16];
@@ -566,10 +625,12 @@ static int parse_catalogue_rates(lhd_yaml_reader *r, const lhd_yaml_cursor *item
   }
   if (!status) status = lhd_yaml_child(r, item, "kz", false, &kz);
   if (!status) status = lhd_yaml_child(r, item, "natural_frequency_hz", false, &fn);
+  if (!status) status = lhd_yaml_child(r, item, "transmissibility", false, &tr);
   if (status) return status;
+  if (tr.node) return parse_curve(r, item, &tr, seat);
   if (!!kz.node == !!fn.node)
     return lhd_yaml_error(r, item, "give kz and cz, or natural_frequency_hz, damping_ratio and "
-                                   "mass_kg");
+                                   "mass_kg, or transmissibility and mass_kg");
   status = lhd_yaml_opt_nonnegative(r, item, "mass_kg", &seat->rated_mass_kg);
   if (!status && kz.node) {
     lhd_yaml_cursor cz;
@@ -600,6 +661,22 @@ static int parse_catalogue_rates(lhd_yaml_reader *r, const lhd_yaml_cursor *item
   }
   if (!status && seat->type == LHD_SEAT_AIR && !(seat->rated_mass_kg > 0))
     status = lhd_yaml_error(r, item, "an air seat needs mass_kg: its rate follows the mass");
+  return status;
+}
+
+/* `lockable: true|false`: the seat's fore-aft and lateral isolators can be locked. Only a seat
+ * that has one (kx or ky) has something to lock. */
+static int parse_lockable(lhd_yaml_reader *r, const lhd_yaml_cursor *item,
+                          lhd_retrofit_seat *seat) {
+  lhd_yaml_cursor v;
+  bool on = false;
+  int status = lhd_yaml_child(r, item, "lockable", false, &v);
+  if (status || !v.node) return status;
+  status = lhd_yaml_bool(r, &v, &on);
+  if (!status && !(seat->kx_N_per_m > 0) && !(seat->ky_N_per_m > 0))
+    status = lhd_yaml_error(r, &v, "lockable needs kx or ky: only a fore-aft or lateral isolator "
+                            "can be locked");
+  seat->lockable = on;
   return status;
 }
 
@@ -652,8 +729,9 @@ int lhd_retrofit_file_load(const char *path, const lhd_study *st, lhd_retrofit_s
                                      "fraction_of_stroke", "test_masses_kg", "input_classes",
                                      "source", NULL};
   static const char *const seat_keys[] = {"name", "type", "kz", "cz", "natural_frequency_hz",
-                                          "damping_ratio", "mass_kg", "kx", "cx", "ky", "cy",
-                                          "stroke", "source", NULL};
+                                          "damping_ratio", "mass_kg", "transmissibility",
+                                          "kx", "cx", "ky", "cy", "stroke", "lockable",
+                                          "source", NULL};
   static const char *const cont_keys[] = {"kz", "cz", "kx", "cx", NULL};
   lhd_yaml_reader r;
   lhd_yaml_cursor root, sec, v;
@@ -714,6 +792,7 @@ int lhd_retrofit_file_load(const char *path, const lhd_study *st, lhd_retrofit_s
       if (!status) status = lhd_yaml_opt_nonnegative(&r, &item, "ky", &seat->ky_N_per_m);
       if (!status) status = lhd_yaml_opt_nonnegative(&r, &item, "cy", &seat->cy_N_s_per_m);
       if (!status) status = lhd_yaml_opt_nonnegative(&r, &item, "stroke", &seat->stroke_m);
+      if (!status) status = parse_lockable(&r, &item, seat);
     }
     d.n_catalogue = n;
   }

@@ -35,9 +35,11 @@ static int eval_feasible(const lhd_design_problem *p, const lhd_design_eval *e, 
 }
 
 /* The optimizer's view: objectives relative to the baseline, constraints normalized by their
- * scale; every evaluation goes to the history in physical units. */
-static int evaluate(void *ctx, const double *u, double f[2], double *g) {
-  run_context *rc = ctx;
+ * scale; every evaluation goes to the history in physical units. With df (and dg), also the
+ * gradients with respect to u (lhd_design_gradient), normalized the same way (g_scale taken
+ * as constant: it is, but for a tyre constraint's static load under a mass variable). */
+static int evaluate_with(run_context *rc, const double *u, double f[2], double *g, double *df,
+                         double *dg) {
   const lhd_design_problem *p = rc->problem;
   if (rc->n_rows == rc->cap) {
     size_t cap = rc->cap ? 2 * rc->cap : 256;
@@ -53,7 +55,9 @@ static int evaluate(void *ctx, const double *u, double f[2], double *g) {
   memset(row, 0, sizeof *row);
   lhd_design_from_scaled(p, u, row->x);
   lhd_diag why;
-  int status = lhd_design_evaluate(p, row->x, &row->eval, NULL, &why);
+  int status = df ? lhd_design_gradient(p, row->x, rc->settings->fd_step, &row->eval, df, dg,
+                                        &why)
+                  : lhd_design_evaluate(p, row->x, &row->eval, NULL, &why);
   if (status) {
     const char *text = lhd_diag_text(&why, status);
     row->reason = malloc(strlen(text) + 1);
@@ -63,7 +67,21 @@ static int evaluate(void *ctx, const double *u, double f[2], double *g) {
   }
   for (int k = 0; k < 2; k++) f[k] = row->eval.f[k] / rc->f_base[k];
   for (size_t j = 0; j < p->n_constraints; j++) g[j] = row->eval.g[j] / row->eval.g_scale[j];
+  size_t n = p->n_vars;
+  for (size_t i = 0; df && i < n; i++) {
+    for (size_t k = 0; k < 2; k++) df[k * n + i] /= rc->f_base[k];
+    for (size_t j = 0; j < p->n_constraints; j++) dg[j * n + i] /= row->eval.g_scale[j];
+  }
   return LHD_OK;
+}
+
+static int evaluate(void *ctx, const double *u, double f[2], double *g) {
+  return evaluate_with(ctx, u, f, g, NULL, NULL);
+}
+
+static int evaluate_gradient(void *ctx, const double *u, double f[2], double *g, double *df,
+                             double *dg) {
+  return evaluate_with(ctx, u, f, g, df, dg);
 }
 
 static void record(void *user, size_t run, const double *u, const double f[2], const double *g,
@@ -161,7 +179,7 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
   }
 
   lhd_opt_problem search = {.n = p->n_vars, .n_constraints = p->n_constraints,
-                            .eval = evaluate, .ctx = &rc};
+                            .eval = evaluate, .gradient = evaluate_gradient, .ctx = &rc};
   double lower[LHD_OPT_MAX_VARIABLES], upper[LHD_OPT_MAX_VARIABLES];
   for (size_t i = 0; i < p->n_vars; i++) {
     lower[i] = p->vars[i].lower;

@@ -92,6 +92,7 @@ void lhd_response_run_result_free(lhd_response_run_result *result) {
   free(result->psd_status);
   free(result->points);
   free(result->point_status);
+  lhd_seat_transmission_ensemble_free(&result->transmission);
   memset(result, 0, sizeof *result);
 }
 
@@ -122,8 +123,18 @@ int lhd_response_run(const lhd_study *study, const lhd_response_run_options *opt
     out->point_status = calloc(ns, sizeof *out->point_status);
     status = out->points && out->point_status ? body_table(study, c, out) : LHD_ENOMEM;
   }
+  lhd_diag why = {0};
+  if (!status && study->vehicle.seat_base_body >= 0) {
+    status = stopped(c) ? LHD_EINTERRUPTED : LHD_OK;
+    if (!status && c->progress) c->progress(c->progress_user, "seat transmission");
+    if (!status)
+      status = lhd_seat_transmission_ensemble_evaluate(
+          &study->vehicle, &study->ensemble, opt.method, opt.psd ? out->psd_freq_hz : NULL,
+          opt.psd ? LHD_RESPONSE_RUN_PSD_POINTS : 0, c->threads, &out->transmission, &why);
+    out->has_transmission = !status;
+  }
   if (status) {
-    lhd_diag_set(diag, "%s", lhd_strerror(status));
+    lhd_diag_set(diag, "%s", why.text[0] ? why.text : lhd_strerror(status));
     lhd_response_run_result_free(out);
   }
   return status;

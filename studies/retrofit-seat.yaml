@@ -2,9 +2,11 @@
 # which seat suspension to fit, from a catalogue and as a continuous optimum, keeping 3 sigma
 # of seat travel within half the stroke. The catalogue entries are illustrative generic seat
 # classes (stiffness and damping from a stated natural frequency and damping ratio with the
-# 121 kg seated mass), not manufacturers' data. On this machine the fore-aft axis sets the EU
-# A(8): a softer vertical suspension alone barely moves it, stiffening the seat's fore-aft
-# compliance (moving its 4 Hz resonance up) does.
+# 121 kg seated mass; one fitted to a vendor-style transmissibility curve measured with 98 kg,
+# seats/README.md), not manufacturers' data. Every seat is judged for operators of 55, 75 and
+# 98 kg (the default population). On this machine the fore-aft axis sets the EU A(8): a softer
+# vertical suspension alone barely moves it, stiffening the seat's fore-aft compliance (moving
+# its 4 Hz resonance up) does.
 name: retrofit-seat
 vehicle: vehicles/r1700g.yaml
 ensemble:
@@ -13,7 +15,7 @@ ensemble:
     - {name: return_empty, load_case: empty, road: C, speed_kmh: 14, hours: 2.0}
     - {name: main_drive_loaded, load_case: loaded_tramming, road: B, speed_kmh: 15, hours: 0.75}
     - {name: main_drive_empty, load_case: empty, road: B, speed_kmh: 20, hours: 0.75}
-    - {name: draw_point, load_case: empty, road: D, speed_kmh: 4, hours: 1.0}
+    - {name: draw_point, load_case: empty, road: D, speed_kmh: 4, hours: 1.0, seat_isolators: locked}
 retrofit:
   seat: seat
   sigma: 3
@@ -31,6 +33,16 @@ retrofit:
        kx: 190000, cx: 6000, stroke: 0.12}
     - {name: "air 1.2 Hz + stiff fore-aft and lateral", type: air, kz: 6879, cz: 547,
        mass_kg: 121, kx: 190000, cx: 6000, ky: 190000, cy: 6000, stroke: 0.12}
+    # a soft fore-aft isolator (1.5 Hz, zeta 0.4 with 121 kg), free everywhere or locked while
+    # loading at the draw point (seat_isolators: locked there): the lock's cost on the day
+    - {name: "air 1.2 Hz + soft fore-aft isolator", type: air, kz: 6879, cz: 547, mass_kg: 121,
+       kx: 10750, cx: 910, stroke: 0.12}
+    - {name: "air 1.2 Hz + soft fore-aft isolator, lockable", type: air, kz: 6879, cz: 547,
+       mass_kg: 121, kx: 10750, cx: 910, stroke: 0.12, lockable: true}
+    # rates fitted to a transmissibility curve measured with a 98 kg test mass
+    - {name: "air, vendor curve", type: air, transmissibility: seats/air-seat.csv, mass_kg: 98,
+       stroke: 0.12, source: "illustrative curve of a suspension-and-cushion model, not a
+       manufacturer's measurement (seats/README.md)"}
   # kx, cx (ky, cy): the seat's fore-aft (lateral) compliance; fore-aft sets the EU highest
   # axis (1.4 awx) here, lateral the next one
   continuous: {kz: [3000, 60000], cz: [100, 5000], kx: [20000, 200000], cx: [200, 8000]}

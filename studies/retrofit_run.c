@@ -7,7 +7,9 @@
 #include <string.h>
 
 #include "lhd_design_problem.h"
-#include "lhd_model.h"
+#include "lhd_constants.h"
+#include "lhd_operator.h"
+#include "lhd_seat_transmission.h"
 #include "lhd_optimizer.h"
 
 /* The seat suspension's rates a fitted option sets, in this order. */
@@ -40,12 +42,14 @@ static int fit_seat(const lhd_vehicle *base, const char *group, const lhd_retrof
 }
 
 /* Design problem on a fitted machine: variables kz, cz (and kx, cx with fore-aft bounds);
- * objectives a8, vdv8; the travel limit. */
+ * objectives a8, vdv8; the travel limit; an air seat re-levels to each operator. */
 static void make_problem(const lhd_vehicle *veh, const lhd_ensemble *ens,
-                         const lhd_retrofit_study *rs, int threads, lhd_design_problem *p) {
+                         const lhd_retrofit_study *rs, int threads, int air,
+                         lhd_design_problem *p) {
   lhd_design_problem_init(p, veh, ens);
   p->method = rs->method;
   p->threads = threads;
+  if (air) snprintf(p->air_suspension, sizeof p->air_suspension, "%s", rs->seat);
   static const char *const fields[4] = {"kz", "cz", "kx", "cx"};
   const double *bounds[4] = {rs->kz_bounds, rs->cz_bounds, rs->kx_bounds, rs->cx_bounds};
   p->n_vars = rs->fore_aft ? 4 : 2;
@@ -68,6 +72,123 @@ static void make_problem(const lhd_vehicle *veh, const lhd_ensemble *ens,
   lhd_design_problem_name_columns(p);
 }
 
+/* The fitted machine veh judged over `ens` (with its population): the objectives as the
+ * population combines them, the travel of the worst operator, the EU verdict of the operator
+ * with the highest A(8). */
+static int judge(const lhd_vehicle *veh, const lhd_ensemble *ens, const lhd_retrofit_study *rs,
+                 int threads, int air, double travel_limit_m, lhd_retrofit_outcome *out,
+                 size_t *governing, lhd_diag *why) {
+  lhd_design_problem p;
+  make_problem(veh, ens, rs, threads, air, &p);
+  lhd_design_eval e;
+  lhd_ensemble_result r;
+  int status = lhd_design_evaluate(&p, NULL, &e, &r, why);
+  if (status) return status;
+  out->a8_m_s2 = e.f[0];
+  out->vdv8_m_s175 = e.f[1];
+  out->a8_vector_m_s2 = r.exposure.a8_vector_m_s2;
+  memcpy(out->a8_axis_m_s2, e.a8_axis_m_s2, sizeof out->a8_axis_m_s2);
+  out->a8_axis = e.a8_axis;
+  out->travel_m = e.g[0] + travel_limit_m;
+  /* the optimizer's tolerance: its optimum sits on the limit */
+  out->feasible = e.g[0] <= 1e-6 * e.g_scale[0];
+  if (governing) *governing = e.governing_operator;
+  status = lhd_wbv_eu_assess(&r.exposure, NULL, &out->eu);
+  if (status) lhd_diag_set(why, "EU verdict: %s", lhd_strerror(status));
+  lhd_ensemble_result_free(&r);
+  return status;
+}
+
+/* The day's SEAT on the machine, per axis, of the seated vehicle (NaN where undefined, all NaN
+ * when its seat has no base point). */
+static int seat_values(const lhd_vehicle *seated, const lhd_ensemble *ens,
+                       const lhd_retrofit_study *rs, int threads, double seat[3], lhd_diag *why) {
+  for (int a = 0; a < 3; a++) seat[a] = NAN;
+  if (seated->seat_base_body < 0) return LHD_OK;
+  lhd_seat_transmission_ensemble tr;
+  int status = lhd_seat_transmission_ensemble_evaluate(seated, ens, rs->method, NULL, 0, threads,
+                                                       &tr, why);
+  if (status) return status;
+  for (size_t s = 0; s < tr.n_scenarios && !status; s++)
+    if ((status = tr.status[s]))
+      lhd_diag_set(why, "SEAT, scenario %s: %s", ens->scenarios[s].name,
+                   lhd_diag_text(&tr.reason[s], status));
+  for (int a = 0; a < 3 && !status; a++)
+    if (tr.day.seat_defined[a]) seat[a] = tr.day.seat[a];
+  lhd_seat_transmission_ensemble_free(&tr);
+  return status;
+}
+
+/* Each operator of the population alone on option o's seat (veh): the rate it rides on, the
+ * seat's natural frequency and damping ratio under it, its outcome. */
+static int judge_operators(const lhd_ensemble *ens, const lhd_retrofit_study *rs, int threads,
+                           const lhd_vehicle *veh, lhd_retrofit_option *o, lhd_diag *why) {
+  const lhd_operator_population *pop = &ens->operators;
+  double wsum = 0.0;
+  for (size_t j = 0; j < pop->n; j++) wsum += pop->operators[j].weight;
+  for (size_t j = 0; j < pop->n; j++) {
+    lhd_retrofit_operator *op = &o->operators[j];
+    lhd_ensemble one = *ens;
+    one.operators.n = 1;
+    one.operators.operators[0] = pop->operators[j];
+    op->mass_kg = pop->operators[j].mass_kg;
+    op->weight = pop->operators[j].weight / wsum;
+    lhd_vehicle seated;
+    double carried = 0.0;
+    char kz_name[2 * LHD_NAME_MAX];
+    snprintf(kz_name, sizeof kz_name, "%s.kz", rs->seat);
+    int status = lhd_operator_fit(veh, op->mass_kg, o->air ? rs->seat : NULL, &seated, why);
+    if (status) return status;
+    status = lhd_operator_suspended_mass(&seated, rs->seat, &carried, why);
+    if (!status) status = lhd_vehicle_param_get(&seated, kz_name, &op->kz_N_per_m);
+    if (!status && !(carried > 0)) status = LHD_EINVAL;
+    if (status) {
+      lhd_vehicle_free(&seated);
+      return status;
+    }
+    op->natural_frequency_hz = sqrt(op->kz_N_per_m / carried) / (2.0 * LHD_PI);
+    op->damping_ratio = o->cz_N_s_per_m / (2.0 * sqrt(op->kz_N_per_m * carried));
+    status = seat_values(&seated, &one, rs, threads, op->seat_value, why);
+    lhd_vehicle_free(&seated);
+    if (!status)
+      status = judge(veh, &one, rs, threads, o->air, o->travel_limit_m, &op->outcome, NULL, why);
+    if (status) {
+      lhd_diag detail = *why;
+      lhd_diag_set(why, "operator of %g kg: %s", op->mass_kg, lhd_diag_text(&detail, status));
+      return status;
+    }
+    o->n_operators = j + 1;
+  }
+  return LHD_OK;
+}
+
+/* The scenarios of `st` for option o, in *out (NULL when they are the study's own): where the
+ * study locks the seat's isolators and o's can be locked, the fore-aft and lateral rates go back
+ * to the current seat's (its structure without the isolator). */
+static int lock_isolators(const lhd_study *st, const lhd_retrofit_study *rs,
+                          const lhd_retrofit_option *o, lhd_scenario **out) {
+  static const char *const fields[4] = {"kx", "cx", "ky", "cy"};
+  *out = NULL;
+  size_t n = st->ensemble.n_scenarios;
+  int any = 0;
+  for (size_t i = 0; i < n; i++) any |= st->ensemble.scenarios[i].isolators_locked;
+  if (!o->lockable || !any) return LHD_OK;
+  lhd_scenario *sc = malloc(n * sizeof *sc);
+  if (!sc) return LHD_ENOMEM;
+  memcpy(sc, st->ensemble.scenarios, n * sizeof *sc);
+  for (size_t i = 0; i < n; i++)
+    for (int f = 0; f < 4 && sc[i].isolators_locked; f++) {
+      lhd_param_value *pv = &sc[i].overrides[sc[i].n_overrides];
+      snprintf(pv->param, sizeof pv->param, "%s.%s", rs->seat, fields[f]);
+      if (lhd_vehicle_param_get(&st->vehicle, pv->param, &pv->value) || !(pv->value > 0) ||
+          sc[i].n_overrides == LHD_SCENARIO_OVERRIDES_MAX)
+        continue; /* the current seat has no such rate: the isolator's stays */
+      sc[i].n_overrides++;
+    }
+  *out = sc;
+  return LHD_OK;
+}
+
 /* Fit option o and judge it over the ensemble; a failure stays in o (status, reason). */
 static void evaluate_option(const lhd_study *st, const lhd_retrofit_study *rs, int threads,
                             lhd_retrofit_option *o) {
@@ -81,33 +202,27 @@ static void evaluate_option(const lhd_study *st, const lhd_retrofit_study *rs, i
   if (!(o->stroke_m > 0))
     for (size_t i = 0; i < veh.n_connections; i++)
       if (!strcmp(veh.connections[i].param, rs->seat)) o->stroke_m = veh.connections[i].stroke_m;
-  lhd_design_problem p;
-  make_problem(&veh, &st->ensemble, rs, threads, &p);
-  lhd_design_eval e;
-  lhd_ensemble_result r;
+  o->travel_limit_m = rs->fraction_of_stroke * o->stroke_m;
   lhd_diag why;
   lhd_diag_clear(&why);
-  if (o->stroke_m > 0) {
-    o->status = lhd_design_evaluate(&p, NULL, &e, &r, &why);
-  } else {
+  lhd_ensemble ens = st->ensemble;
+  lhd_scenario *locked = NULL;
+  o->status = lock_isolators(st, rs, o, &locked);
+  if (locked) ens.scenarios = locked;
+  if (!o->status && !(o->stroke_m > 0)) {
     o->status = LHD_EINVAL;
     lhd_diag_set(&why, "seat suspension '%s' has no stroke in the vehicle file", rs->seat);
   }
-  if (!o->status) {
-    o->a8_m_s2 = e.f[0];
-    o->vdv8_m_s175 = e.f[1];
-    o->a8_vector_m_s2 = r.exposure.a8_vector_m_s2;
-    memcpy(o->a8_axis_m_s2, r.exposure.a8_axis_m_s2, sizeof o->a8_axis_m_s2);
-    o->a8_axis = r.exposure.a8_axis;
-    o->travel_limit_m = rs->fraction_of_stroke * o->stroke_m;
-    o->travel_m = e.g[0] + o->travel_limit_m;
-    /* the optimizer's tolerance: its optimum sits on the limit */
-    o->feasible = e.g[0] <= 1e-6 * e.g_scale[0];
-    o->status = lhd_wbv_eu_assess(&r.exposure, NULL, &o->eu);
-    if (o->status) lhd_diag_set(&why, "EU verdict: %s", lhd_strerror(o->status));
-    lhd_ensemble_result_free(&r);
-  }
+  if (!o->status)
+    o->status = judge(&veh, &ens, rs, threads, o->air, o->travel_limit_m, &o->outcome,
+                      &o->governing_operator, &why);
+  if (!o->status) o->status = judge_operators(&ens, rs, threads, &veh, o, &why);
+  if (!o->status && o->n_operators)
+    memcpy(o->seat_value, o->operators[o->governing_operator].seat_value, sizeof o->seat_value);
+  else if (!o->status)
+    o->status = seat_values(&veh, &ens, rs, threads, o->seat_value, &why);
   if (o->status) snprintf(o->reason, sizeof o->reason, "%s", lhd_diag_text(&why, o->status));
+  free(locked);
   lhd_vehicle_free(&veh);
 }
 
@@ -142,8 +257,8 @@ static int continuous_optimum(const lhd_study *st, const lhd_retrofit_study *rs,
                               const lhd_run_control *control, const lhd_retrofit_option *base,
                               lhd_retrofit_option *o, int *interrupted) {
   lhd_design_problem p;
-  make_problem(&st->vehicle, &st->ensemble, rs, control->threads, &p);
-  search_ctx sc = {&p, base->a8_m_s2};
+  make_problem(&st->vehicle, &st->ensemble, rs, control->threads, 0, &p);
+  search_ctx sc = {&p, base->outcome.a8_m_s2};
   lhd_opt_problem prob = {.n = p.n_vars, .n_constraints = 1, .eval = search_eval, .ctx = &sc};
   double lo[4] = {rs->kz_bounds[0], rs->cz_bounds[0], rs->kx_bounds[0], rs->cx_bounds[0]};
   double hi[4] = {rs->kz_bounds[1], rs->cz_bounds[1], rs->kx_bounds[1], rs->cx_bounds[1]};
@@ -184,21 +299,6 @@ static int continuous_optimum(const lhd_study *st, const lhd_retrofit_study *rs,
   return LHD_OK;
 }
 
-/* The mass the seat suspension carries: its static vertical load over g, in the first load case
- * (the operator and seat do not change with the payload). */
-static int suspended_mass(const lhd_vehicle *v, const char *group, double *kg, lhd_diag *diag) {
-  lhd_model model;
-  int status = lhd_model_assemble(v, 0, &model, diag);
-  if (status) return status;
-  double force = 0.0;
-  for (size_t i = 0; i < v->n_connections; i++)
-    if (!strcmp(v->connections[i].param, group))
-      force += model.static_force[i * LHD_DOF_COUNT + LHD_DOF_Z];
-  lhd_model_free(&model);
-  *kg = force / v->gravity_m_per_s2;
-  return LHD_OK;
-}
-
 /* A catalogue seat's vertical spring on this machine: a mechanical spring keeps its rate, an air
  * spring re-levels to the suspended mass, k = k_rated m / m_rated (same natural frequency). */
 static double seat_stiffness(const lhd_retrofit_seat *seat, double suspended_kg) {
@@ -231,7 +331,7 @@ int lhd_retrofit_run(const lhd_study *study, const lhd_retrofit_study *rs,
     lhd_vehicle_param_get(&study->vehicle, name, option_rate(base, f)); /* absent: 0 */
   }
   double suspended_kg;
-  status = suspended_mass(&study->vehicle, rs->seat, &suspended_kg, diag);
+  status = lhd_operator_suspended_mass(&study->vehicle, rs->seat, &suspended_kg, diag);
   if (status) goto fail;
   evaluate_option(study, rs, control->threads, base);
   status = base->status;
@@ -243,6 +343,8 @@ int lhd_retrofit_run(const lhd_study *study, const lhd_retrofit_study *rs,
     const lhd_retrofit_seat *seat = &rs->catalogue[i];
     lhd_retrofit_option *o = &opts[n++];
     snprintf(o->name, sizeof o->name, "%s", seat->name);
+    o->air = seat->type == LHD_SEAT_AIR;
+    o->lockable = seat->lockable;
     o->kz_N_per_m = seat_stiffness(seat, suspended_kg);
     o->cz_N_s_per_m = seat->cz_N_s_per_m;
     o->kx_N_per_m = seat->kx_N_per_m > 0 ? seat->kx_N_per_m : base->kx_N_per_m;
@@ -261,19 +363,26 @@ int lhd_retrofit_run(const lhd_study *study, const lhd_retrofit_study *rs,
     }
     out->n_options = ++n;
   }
-  for (size_t i = 0; i < n; i++)
-    if (!opts[i].status)
-      opts[i].a8_change_percent = 100.0 * (opts[i].a8_m_s2 / base->a8_m_s2 - 1.0);
+  for (size_t i = 0; i < n; i++) {
+    if (opts[i].status) continue;
+    opts[i].outcome.a8_change_percent =
+        100.0 * (opts[i].outcome.a8_m_s2 / base->outcome.a8_m_s2 - 1.0);
+    for (size_t j = 0; j < opts[i].n_operators; j++)
+      opts[i].operators[j].outcome.a8_change_percent =
+          100.0 * (opts[i].operators[j].outcome.a8_m_s2 / base->operators[j].outcome.a8_m_s2 -
+                   1.0);
+  }
   /* a seat that can be bought first: the catalogue's best, the continuous optimum only when no
      catalogue seat meets the travel limit */
   out->recommended = out->best_overall = n;
   size_t n_catalogue_end = 1 + rs->n_catalogue;
   for (size_t i = 1; i < n; i++) {
-    if (opts[i].status || !opts[i].feasible) continue;
-    if (out->best_overall == n || opts[i].a8_m_s2 < opts[out->best_overall].a8_m_s2)
+    if (opts[i].status || !opts[i].outcome.feasible) continue;
+    double a8 = opts[i].outcome.a8_m_s2;
+    if (out->best_overall == n || a8 < opts[out->best_overall].outcome.a8_m_s2)
       out->best_overall = i;
     if (i < n_catalogue_end &&
-        (out->recommended == n || opts[i].a8_m_s2 < opts[out->recommended].a8_m_s2))
+        (out->recommended == n || a8 < opts[out->recommended].outcome.a8_m_s2))
       out->recommended = i;
   }
   if (out->recommended == n) out->recommended = out->best_overall;

@@ -1,13 +1,12 @@
 /* The laboratory seat test runner (lhd_seattest_run.h). */
-#define _POSIX_C_SOURCE 200809L
 #include "lhd_seattest_run.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/types.h>
+
+#include "column_csv_impl.h"
 
 /* A candidate: its vertical suspension and how its spring follows the mass. */
 typedef struct {
@@ -116,109 +115,17 @@ void lhd_seattest_run_result_free(lhd_seattest_run_result *result) {
 
 /* ---- the platform PSD file */
 
-#define PSD_LINE_MAX 4096
-
-static int psd_error(lhd_diag *diag, const char *path, size_t line, size_t col, const char *what) {
-  lhd_diag_set_at(diag, path, line, col, "%s", what);
-  return LHD_EPARSE;
-}
-
-/* One number filling the whole cell [b, e). */
-static int parse_cell(const char *b, const char *e, double *x) {
-  char cell[128];
-  size_t len = (size_t)(e - b);
-  while (len && (*b == ' ' || *b == '\t')) b++, len--;
-  while (len && (b[len - 1] == ' ' || b[len - 1] == '\t' || b[len - 1] == '\r')) len--;
-  if (!len || len >= sizeof cell) return -1;
-  memcpy(cell, b, len);
-  cell[len] = '\0';
-  char *end;
-  errno = 0;
-  *x = strtod(cell, &end);
-  return *end || errno == ERANGE || !isfinite(*x) ? -1 : 0;
-}
-
 int lhd_platform_psd_file_load(const char *path, double **freq_out, double **psd_out,
                                size_t *n_out, lhd_diag *diag) {
+  static const lhd_column_csv_column columns[2] = {
+      {"freq_hz", LHD_COLUMN_POSITIVE, "freq_hz must be positive", 1},
+      {"psd_m2_per_s4_per_hz", LHD_COLUMN_NONNEGATIVE, "the PSD must be >= 0", 0},
+  };
   lhd_diag_clear(diag);
-  if (!path || !freq_out || !psd_out || !n_out) return LHD_EINVAL;
-  *freq_out = *psd_out = NULL;
-  *n_out = 0;
-  FILE *in = fopen(path, "r");
-  if (!in) {
-    lhd_diag_set(diag, "%s: error: cannot read: %s", path, strerror(errno));
-    return LHD_EIO;
-  }
-  char *line = NULL;
-  size_t line_cap = 0, n = 0, cap = 0, lineno = 0;
-  ssize_t got;
-  double *f = NULL, *g = NULL;
-  int status = LHD_OK, freq_col = -1;
-  while (!status && (got = getline(&line, &line_cap, in)) >= 0) {
-    lineno++;
-    size_t len = strlen(line);
-    if (len != (size_t)got || len > PSD_LINE_MAX) {
-      status = psd_error(diag, path, lineno, len + 1,
-                         len != (size_t)got ? "NUL byte" : "line too long");
-      break;
-    }
-    while (len && (line[len - 1] == '\n' || line[len - 1] == '\r')) line[--len] = '\0';
-    if (lineno == 1) {
-      if (!strcmp(line, "freq_hz,psd_m2_per_s4_per_hz")) freq_col = 0;
-      else if (!strcmp(line, "psd_m2_per_s4_per_hz,freq_hz")) freq_col = 1;
-      else status = psd_error(diag, path, 1, 1, "the header must be freq_hz,psd_m2_per_s4_per_hz");
-      continue;
-    }
-    if (!len) continue;
-    char *comma = strchr(line, ',');
-    if (!comma || strchr(comma + 1, ',')) {
-      status = psd_error(diag, path, lineno, 1, "expected two cells");
-      break;
-    }
-    double a, b;
-    if (parse_cell(line, comma, &a)) {
-      status = psd_error(diag, path, lineno, 1, "not a finite number");
-      break;
-    }
-    if (parse_cell(comma + 1, line + len, &b)) {
-      status = psd_error(diag, path, lineno, (size_t)(comma - line) + 2, "not a finite number");
-      break;
-    }
-    double fr = freq_col == 0 ? a : b, psd = freq_col == 0 ? b : a;
-    size_t fcol = freq_col == 0 ? 1 : (size_t)(comma - line) + 2;
-    size_t pcol = freq_col == 0 ? (size_t)(comma - line) + 2 : 1;
-    if (!(fr > 0)) status = psd_error(diag, path, lineno, fcol, "freq_hz must be positive");
-    else if (n && !(fr > f[n - 1]))
-      status = psd_error(diag, path, lineno, fcol, "freq_hz must be strictly ascending");
-    else if (!(psd >= 0)) status = psd_error(diag, path, lineno, pcol, "the PSD must be >= 0");
-    if (status) break;
-    if (n == cap) {
-      cap = cap ? 2 * cap : 64;
-      double *nf = realloc(f, cap * sizeof *nf), *ng = nf ? realloc(g, cap * sizeof *ng) : NULL;
-      if (nf) f = nf;
-      if (ng) g = ng;
-      if (!nf || !ng) status = LHD_ENOMEM;
-      if (status) break;
-    }
-    f[n] = fr;
-    g[n] = psd;
-    n++;
-  }
-  if (!status && ferror(in)) {
-    lhd_diag_set(diag, "%s: error: cannot read: %s", path, strerror(errno));
-    status = LHD_EIO;
-  }
-  free(line);
-  if (!status && lineno == 0) status = psd_error(diag, path, 1, 1, "empty file");
-  if (!status && n < 2) status = psd_error(diag, path, lineno, 1, "give at least two rows");
-  fclose(in);
-  if (status) {
-    free(f);
-    free(g);
-    return status;
-  }
-  *freq_out = f;
-  *psd_out = g;
-  *n_out = n;
-  return LHD_OK;
+  if (!freq_out || !psd_out) return LHD_EINVAL;
+  double *values[2];
+  int status = lhd_column_csv_load(path, columns, 2, 2, values, n_out, diag);
+  *freq_out = status ? NULL : values[0];
+  *psd_out = status ? NULL : values[1];
+  return status;
 }

@@ -13,6 +13,8 @@ struct lhd_simulate_run_state {
   lhd_simulate_sample_fn sink;
   void *sink_user;
   const lhd_run_control *control;
+  lhd_iso2631_5_z *dose_z; /* the current run's ISO 2631-5 evaluator */
+  int dose_status;         /* its first feed error */
 };
 
 int lhd_simulate_run_find_scenario(const lhd_study *study, const char *name, size_t *index,
@@ -44,6 +46,8 @@ static int road_input(double t, double *u, double *ud, void *user) {
 static int on_sample(const lhd_simulate_sample *sample, void *user) {
   struct lhd_simulate_run_state *s = user;
   if (s->control && s->control->stop && *s->control->stop) return 1;
+  if (s->dose_z && !s->dose_status)
+    s->dose_status = lhd_iso2631_5_z_feed(s->dose_z, &sample->acc_m_s2[2], 1);
   return s->sink ? s->sink(sample, s->sink_user) : 0;
 }
 
@@ -82,6 +86,8 @@ int lhd_simulate_run_prepare(const lhd_study *study, const lhd_simulation_spec *
   out->spec = spec;
   out->scenario = sc;
   out->duration_s = options->duration_s > 0.0 ? options->duration_s : spec->duration_s;
+  out->person = options->person;
+  if (out->person.years == 0) out->person = (lhd_iso2631_5_person)LHD_ISO2631_5_PERSON_DEFAULT;
   out->seed = options->override_seed ? options->seed : spec->seed;
   out->state = calloc(1, sizeof *out->state);
   if (!out->state) {
@@ -185,14 +191,33 @@ int lhd_simulate_run_execute(lhd_simulate_run_setup *setup, const lhd_run_contro
     return LHD_ENOMEM;
   }
   struct lhd_simulate_run_state *st = setup->state;
+  double rate = setup->config.rate_hz > 0.0 ? setup->config.rate_hz : LHD_SIMULATE_RATE_DEFAULT;
+  int rc = lhd_iso2631_5_z_create(rate, false, &st->dose_z);
+  if (rc) {
+    lhd_diag_set(diag, "ISO 2631-5: output rate %g Hz: %s (at least %g Hz)", rate,
+                 lhd_strerror(rc), LHD_ISO2631_5_MIN_RATE_HZ);
+    free(out->stop_impacts);
+    out->stop_impacts = NULL;
+    return rc;
+  }
+  st->dose_status = LHD_OK;
   st->sink = sink;
   st->sink_user = sink_user;
   st->control = control;
   out->sim.stop_impacts = out->stop_impacts;
-  int rc = lhd_simulate_run(st->sim, &out->sim);
+  rc = lhd_simulate_run(st->sim, &out->sim);
+  int dose_rc = st->dose_status ? st->dose_status : lhd_iso2631_5_z_dose(st->dose_z, &out->dose_z);
+  lhd_iso2631_5_z_destroy(st->dose_z);
+  st->dose_z = NULL;
   st->sink = NULL;
   st->sink_user = NULL;
   st->control = NULL;
+  if (!rc && dose_rc) {
+    rc = dose_rc;
+    lhd_diag_set(diag, "scenario %s: ISO 2631-5: a seat z sample is not finite (%s)", sc->name,
+                 lhd_strerror_name(rc));
+    goto fail;
+  }
   if (rc) {
     lhd_diag_set(diag, "scenario %s: %s (%s)", sc->name, lhd_diag_text(&out->sim.diag, rc),
                  lhd_strerror_name(rc));
@@ -209,6 +234,15 @@ int lhd_simulate_run_execute(lhd_simulate_run_setup *setup, const lhd_run_contro
   out->vector_sum_m_s2 = lhd_wbv_vector_sum(aw, lhd_wbv_health_k);
   if ((rc = lhd_wbv_exposure_compute(&phase, 1, lhd_wbv_health_k, &out->exposure)) != LHD_OK) {
     lhd_diag_set(diag, "exposure: %s", lhd_strerror(rc));
+    goto fail;
+  }
+  lhd_iso2631_5_task task = {out->dose_z.dz_m_s2, out->dose_z.duration_s, sc->hours * 3600.0};
+  double dzd = NAN;
+  if ((rc = lhd_iso2631_5_daily_dose(&task, 1, &dzd)) ||
+      (rc = lhd_iso2631_5_assess(dzd, &setup->person, &out->iso2631_5))) {
+    lhd_diag_set(diag, "ISO 2631-5: %s%s", lhd_strerror(rc),
+                 rc == LHD_ERANGE ? " (the career reaches ages beyond Annex C's strength model)"
+                                  : "");
     goto fail;
   }
   return LHD_OK;

@@ -128,7 +128,7 @@ static int parse_force_scales(lhd_yaml_reader *r, const lhd_yaml_cursor *c, cons
 static int parse_scenario(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lhd_vehicle *veh,
                           const lhd_road *defaults, lhd_scenario *sc, char label[32]) {
   static const char *const keys[] = {"name", "load_case", "road", "speed_kmh", "hours",
-                                     "operating_forces", "source", NULL};
+                                     "operating_forces", "seat_isolators", "source", NULL};
   lhd_yaml_cursor v;
   char lc[LHD_NAME_MAX];
   int status = lhd_yaml_expect_mapping(r, c, keys);
@@ -155,6 +155,14 @@ static int parse_scenario(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lh
   if (!status) status = lhd_yaml_positive(r, &v, &sc->hours);
   if (!status && sc->hours > 24.0) status = lhd_yaml_error(r, &v, "more than 24 hours a day");
   if (!status) status = parse_force_scales(r, c, veh, sc->force_scale);
+  if (!status) status = lhd_yaml_child(r, c, "seat_isolators", false, &v);
+  if (!status && v.node) {
+    char state[16];
+    status = lhd_yaml_string(r, &v, state, sizeof state);
+    if (!status && !strcmp(state, "locked")) sc->isolators_locked = 1;
+    else if (!status && strcmp(state, "free"))
+      status = lhd_yaml_error(r, &v, "seat_isolators must be locked or free");
+  }
   return status;
 }
 
@@ -198,11 +206,63 @@ static char *directory_of(const char *path) {
   return dir;
 }
 
+/* `operators: [{mass_kg, weight}]` and `operator_objective: worst | weighted`. Without
+ * `operators`, a vehicle whose seat says which operator mass it includes gets the default
+ * population (lhd_operator.h); one that does not is evaluated as written. */
+static int parse_operators(lhd_yaml_reader *r, const lhd_yaml_cursor *root,
+                           const lhd_vehicle *veh, lhd_operator_population *pop) {
+  static const char *const keys[] = {"mass_kg", "weight", "source", NULL};
+  lhd_yaml_cursor list, item, v;
+  size_t n = 0;
+  pop->n = 0;
+  pop->objective = LHD_OPERATORS_WORST;
+  int status = lhd_yaml_child(r, root, "operators", false, &list);
+  if (!status && !list.node && veh->seat_operator_mass_kg > 0) {
+    for (size_t i = 0; i < LHD_OPERATOR_DEFAULT_COUNT; i++)
+      pop->operators[i] = (lhd_operator){lhd_operator_default_masses_kg[i], 1.0};
+    pop->n = LHD_OPERATOR_DEFAULT_COUNT;
+  }
+  if (!status && list.node) {
+    status = lhd_yaml_expect_sequence(r, &list, &n);
+    if (!status && (n == 0 || n > LHD_OPERATORS_MAX))
+      status = lhd_yaml_error(r, &list, "operators: give 1 to %d operators, found %zu",
+                              LHD_OPERATORS_MAX, n);
+    if (!status && !(veh->seat_operator_mass_kg > 0))
+      status = lhd_yaml_error(r, &list, "operators: vehicle %s does not say which operator mass "
+                              "its seat body includes (seat: operator_mass_kg)", veh->name);
+  }
+  for (size_t i = 0; i < n && !status; i++) {
+    lhd_operator *o = &pop->operators[i];
+    o->weight = 1.0;
+    status = lhd_yaml_item(r, &list, i, &item);
+    if (!status) status = lhd_yaml_expect_mapping(r, &item, keys);
+    if (!status) status = lhd_yaml_child(r, &item, "mass_kg", true, &v);
+    if (!status) status = lhd_yaml_positive(r, &v, &o->mass_kg);
+    if (!status && !(o->mass_kg + veh->bodies[veh->seat_body].mass_kg -
+                     veh->seat_operator_mass_kg > 0))
+      status = lhd_yaml_error(r, &v, "an operator of %g kg leaves seat body '%s' without mass",
+                              o->mass_kg, veh->bodies[veh->seat_body].name);
+    if (!status) status = lhd_yaml_child(r, &item, "weight", false, &v);
+    if (!status && v.node) status = lhd_yaml_positive(r, &v, &o->weight);
+    pop->n = i + 1;
+  }
+  if (!status) status = lhd_yaml_child(r, root, "operator_objective", false, &v);
+  if (!status && v.node) {
+    char name[16];
+    status = lhd_yaml_string(r, &v, name, sizeof name);
+    if (!status && !strcmp(name, "weighted")) pop->objective = LHD_OPERATORS_WEIGHTED;
+    else if (!status && strcmp(name, "worst"))
+      status = lhd_yaml_error(r, &v, "operator_objective must be worst or weighted");
+  }
+  return status;
+}
+
 int lhd_study_file_load(const char *path, lhd_study *out, lhd_diag *diag) {
   if (out) memset(out, 0, sizeof *out);
   static const char *const keys[] = {"name", "description", "vehicle", "ensemble", "source",
                                      "design", "constraints", "objectives", "optimizer", "doe",
-                                     "sensitivity", "retrofit", "simulation", NULL};
+                                     "sensitivity", "retrofit", "simulation", "operators",
+                                     "operator_objective", "calibration", NULL};
   static const char *const ensemble_keys[] = {"scenarios", "road_model", NULL};
   static const char *const model_keys[] = {"n_min", "coherence", "coherence_cutoff", NULL};
   lhd_yaml_reader r;
@@ -277,6 +337,7 @@ int lhd_study_file_load(const char *path, lhd_study *out, lhd_diag *diag) {
   if (!status && st.vehicle.seat_body < 0)
     status =
         lhd_yaml_error(&r, &root, "vehicle %s names no seat point (key seat)", st.vehicle.name);
+  if (!status) status = parse_operators(&r, &root, &st.vehicle, &st.ensemble.operators);
   if (status == LHD_ENOMEM)
     lhd_diag_set(diag, "%s: error: out of memory", path);
   if (status) lhd_study_free(&st);

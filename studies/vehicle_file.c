@@ -371,8 +371,26 @@ static int parse_load_case(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const l
   return status;
 }
 
+/* The seat's base point, {body, point, source}: where ISO 10326-1 measures the input to the
+ * seat (the cab floor under its suspension). */
+static int parse_seat_base(lhd_yaml_reader *r, const lhd_yaml_cursor *c, lhd_vehicle *veh) {
+  static const char *const keys[] = {"body", "point", "source", NULL};
+  lhd_yaml_cursor v;
+  char body[LHD_NAME_MAX];
+  int status = lhd_yaml_expect_mapping(r, c, keys);
+  if (!status) status = lhd_yaml_child(r, c, "body", true, &v);
+  if (!status) status = lhd_yaml_string(r, &v, body, sizeof body);
+  if (!status && (veh->seat_base_body = lhd_vehicle_body_index(veh, body)) < 0)
+    status = lhd_yaml_error(r, &v, "seat base on unknown body '%s'", body);
+  if (!status) status = lhd_yaml_child(r, c, "point", true, &v);
+  if (!status) status = lhd_yaml_vector3(r, &v, veh->seat_base_point_m);
+  if (!status) status = parse_source_note(r, c);
+  return status;
+}
+
 static int parse_seat(lhd_yaml_reader *r, const lhd_yaml_cursor *c, lhd_vehicle *veh) {
-  static const char *const keys[] = {"body", "point", "yaw_deg", "source", NULL};
+  static const char *const keys[] = {"body", "point", "yaw_deg", "base", "operator_mass_kg",
+                                     "source", NULL};
   lhd_yaml_cursor v;
   char body[LHD_NAME_MAX];
   int status = lhd_yaml_expect_mapping(r, c, keys);
@@ -383,6 +401,10 @@ static int parse_seat(lhd_yaml_reader *r, const lhd_yaml_cursor *c, lhd_vehicle 
   if (!status) status = lhd_yaml_child(r, c, "point", true, &v);
   if (!status) status = lhd_yaml_vector3(r, &v, veh->seat_point_m);
   if (!status) status = lhd_yaml_opt_number(r, c, "yaw_deg", &veh->seat_yaw_deg);
+  if (!status) status = lhd_yaml_child(r, c, "base", false, &v);
+  if (!status && v.node) status = parse_seat_base(r, &v, veh);
+  if (!status) status = lhd_yaml_child(r, c, "operator_mass_kg", false, &v);
+  if (!status && v.node) status = lhd_yaml_positive(r, &v, &veh->seat_operator_mass_kg);
   if (!status) status = parse_source_note(r, c);
   return status;
 }
@@ -489,6 +511,7 @@ int lhd_vehicle_file_load(const char *path, lhd_vehicle *out, lhd_diag *diag) {
   memset(&veh, 0, sizeof veh);
   veh.gravity_m_per_s2 = LHD_STANDARD_GRAVITY_M_PER_S2;
   veh.seat_body = -1;
+  veh.seat_base_body = -1;
   int status = lhd_yaml_reader_open(&r, path, diag, &root);
   if (!status) status = lhd_yaml_expect_mapping(&r, &root, keys);
   if (!status) status = lhd_yaml_child(&r, &root, "name", true, &v);

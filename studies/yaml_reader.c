@@ -754,6 +754,19 @@ int lhd_yaml_opt_nonnegative(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const
   return lhd_yaml_nonnegative(r, &child, out);
 }
 
+int lhd_yaml_opt_integer(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const char *key,
+                         double min, double max, const char *range, double *out) {
+  lhd_yaml_cursor child;
+  double x;
+  int status = lhd_yaml_child(r, c, key, false, &child);
+  if (status || !child.node) return status;
+  status = lhd_yaml_number(r, &child, &x);
+  if (!status && !(x >= min && x <= max && x == floor(x)))
+    status = lhd_yaml_error(r, &child, "%s must be an integer from %s", key, range);
+  if (!status) *out = x;
+  return status;
+}
+
 int lhd_yaml_opt_string(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const char *key, char *buf,
                     size_t size) {
   lhd_yaml_cursor child;

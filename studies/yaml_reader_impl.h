@@ -95,6 +95,10 @@ int lhd_yaml_vector3(lhd_yaml_reader *r, const lhd_yaml_cursor *c, double out[3]
 /* Optional child helpers: leave *out unchanged when the key is absent. */
 int lhd_yaml_opt_number(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const char *key, double *out);
 int lhd_yaml_opt_nonnegative(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const char *key, double *out);
+/* An optional whole number in [min, max], `range` as the message writes it ("1 to 1e7"), left
+ * unchanged when absent; checked as a double so that a caller's cast to an integer is defined. */
+int lhd_yaml_opt_integer(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const char *key,
+                         double min, double max, const char *range, double *out);
 int lhd_yaml_opt_string(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const char *key, char *buf,
                     size_t size);
 

@@ -1,7 +1,9 @@
 /* The accelerometer CSV reader: line handling (CRLF, no final newline, lines longer than any
  * buffer, rows across the reader's 64 KiB input blocks), numbers of any length, and every
  * input error with its line:col - empty and header-only files, NUL bytes (which once dropped
- * or merged rows silently, and made /dev/zero loop forever), over-long lines, bad cells. */
+ * or merged rows silently, and made /dev/zero loop forever), over-long lines, bad cells; units
+ * in the header or the options, the three separators, missing samples interpolated (against the
+ * straight line by hand) or split into segments, and the day's task file. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <setjmp.h>
@@ -11,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmocka.h>
@@ -56,6 +59,27 @@ static int read_all(const char *path, const lhd_accel_csv_options *o, size_t chu
     if (rc || n == 0) break;
   }
   if (!rc) assert_int_equal(lhd_accel_csv_rows(r), s->n);
+  lhd_accel_csv_close(r);
+  return rc;
+}
+
+/* Read the whole file as `reading` says, segment of every sample into seg (may be NULL). */
+static int read_with(const char *path, const lhd_accel_csv_options *o,
+                     const lhd_accel_csv_reading *reading, size_t chunk, samples *s,
+                     size_t *seg, lhd_accel_csv_gaps_seen *gaps, lhd_diag *diag) {
+  lhd_accel_csv *r = NULL;
+  memset(s, 0, sizeof *s);
+  int rc = lhd_accel_csv_open_with(path, o, reading, &r, diag);
+  if (rc) return rc;
+  for (;;) {
+    size_t n = 0, want = MAXN - s->n < chunk ? MAXN - s->n : chunk;
+    assert_true(want > 0);
+    rc = lhd_accel_csv_read(r, s->ax + s->n, s->ay + s->n, s->az + s->n, want, &n, diag);
+    for (size_t i = 0; seg && i < n; i++) seg[s->n + i] = lhd_accel_csv_segment(r);
+    s->n += n;
+    if (rc || n == 0) break;
+  }
+  if (gaps) lhd_accel_csv_gap_info(r, gaps);
   lhd_accel_csv_close(r);
   return rc;
 }
@@ -333,6 +357,130 @@ static void cell_errors(void **state) {
   expect_error(".", &from_t, LHD_EIO, ".: error: read failed", 0, 0);
 }
 
+
+/* Units: az_g in g, bare names in the options' unit; a contradiction is an error. */
+static void units(void **state) {
+  (void)state;
+  samples s;
+  lhd_diag diag;
+  const lhd_accel_csv_reading g = {LHD_ACCEL_UNIT_G, LHD_ACCEL_GAPS_ERROR};
+  const lhd_accel_csv_reading ms2 = {LHD_ACCEL_UNIT_M_S2, LHD_ACCEL_GAPS_ERROR};
+  write_text_file("units.csv", "t_s,AX_G,ay_m_per_s2,az_m_s2\n0,1,2,3\n0.002,0.5,1,1\n");
+  assert_int_equal(read_with("units.csv", &from_t, NULL, 4, &s, NULL, NULL, &diag), LHD_OK);
+  assert_close(s.ax[0], 9.80665, 1e-15);
+  assert_close(s.ax[1], 0.5 * 9.80665, 1e-15);
+  assert_close(s.ay[0], 2.0, 0);
+  assert_close(s.az[0], 3.0, 0);
+  write_text_file("bare.csv", "t,ax,ay,az\n0,1,2,3\n0.002,0.5,1,1\n");
+  assert_int_equal(read_with("bare.csv", &from_t, &g, 4, &s, NULL, NULL, &diag), LHD_OK);
+  assert_close(s.az[0], 3.0 * 9.80665, 1e-15);
+  assert_int_equal(read_with("bare.csv", &from_t, &ms2, 4, &s, NULL, NULL, &diag), LHD_OK);
+  assert_close(s.az[0], 3.0, 0);
+  assert_int_equal(read_with("units.csv", &from_t, &ms2, 4, &s, NULL, NULL, &diag), LHD_EPARSE);
+  assert_non_null(strstr(diag.text, "units.csv:1:5: error: column 'AX_G' is in g but --unit "
+                                    "says m/s2"));
+  /* a time suffix on an acceleration, or g on the time, names no column */
+  write_text_file("odd.csv", "t_g,ax,ay,az\n0,1,2,3\n0.002,0.5,1,1\n");
+  expect_error("odd.csv", &from_t, LHD_EPARSE, "missing column 't'", 1, 1);
+}
+
+/* ';' and tab separators read the same numbers as ','. */
+static void separators(void **state) {
+  (void)state;
+  samples a, b, c;
+  lhd_diag diag;
+  write_text_file("comma.csv", "t,ax,ay,az\n0,1,2,3\n0.002,4,5,6\n0.004,7,8,9\n");
+  write_text_file("semi.csv", "t;ax;ay;az\n0;1;2;3\n0.002;4;5;6\n0.004;7;8;9\n");
+  write_text_file("tab.csv", "t\tax\t ay\taz\n0\t1\t2\t3\n0.002\t4\t5\t6\n0.004\t7\t 8 \t9\n");
+  assert_int_equal(read_all("comma.csv", &from_t, 2, &a, &diag), LHD_OK);
+  assert_int_equal(read_all("semi.csv", &from_t, 2, &b, &diag), LHD_OK);
+  assert_int_equal(read_all("tab.csv", &from_t, 2, &c, &diag), LHD_OK);
+  assert_int_equal(a.n, 3);
+  assert_int_equal(b.n, 3);
+  assert_int_equal(c.n, 3);
+  assert_memory_equal(a.ay, b.ay, sizeof a.ay);
+  assert_memory_equal(a.az, c.az, sizeof a.az);
+  write_text_file("semi_short.csv", "t;ax;ay;az\n0;1;2;3\n0.002;4;5\n");
+  expect_error("semi_short.csv", &from_t, LHD_EPARSE, "row has 3 cells, the header has 4", 3, 10);
+}
+
+/* Missing samples: a step of three (two samples missing) and an empty cell, interpolated on
+ * the straight line between their neighbours, counted; split cuts the log into segments. */
+static void gaps(void **state) {
+  (void)state;
+  samples s;
+  size_t seg[MAXN];
+  lhd_diag diag;
+  lhd_accel_csv_gaps_seen g;
+  const lhd_accel_csv_reading interp = {LHD_ACCEL_UNIT_AUTO, LHD_ACCEL_GAPS_INTERPOLATE};
+  const lhd_accel_csv_reading split = {LHD_ACCEL_UNIT_AUTO, LHD_ACCEL_GAPS_SPLIT};
+  write_text_file("gaps.csv", "t,ax,ay,az\n0,0,0,0\n0.002,1,10,100\n0.008,4,40,400\n"
+                              "0.010,,50,500\n0.012,6,60,600\n");
+  expect_error("gaps.csv", &from_t, LHD_EPARSE, "uneven time step 0.006 s", 4, 1);
+  for (size_t chunk = 1; chunk <= 8; chunk++) {
+    assert_int_equal(read_with("gaps.csv", &from_t, &interp, chunk, &s, seg, &g, &diag), LHD_OK);
+    assert_int_equal(s.n, 7); /* t = 0 .. 0.012 every 2 ms */
+    for (size_t i = 0; i < s.n; i++) {
+      assert_close(s.ax[i], (double)i, 1e-12);
+      assert_close(s.az[i], 100.0 * (double)i, 1e-12);
+      assert_int_equal(seg[i], 0);
+    }
+    assert_int_equal(g.gaps, 2);
+    assert_int_equal(g.missing_samples, 3);
+    assert_int_equal(g.first_gap_line, 4);
+    assert_int_equal(g.segments, 1);
+    assert_int_equal(read_with("gaps.csv", &from_t, &split, chunk, &s, seg, &g, &diag), LHD_OK);
+    assert_int_equal(s.n, 4);
+    const double want_ax[4] = {0, 1, 4, 6};
+    const size_t want_seg[4] = {0, 0, 1, 2};
+    for (size_t i = 0; i < 4; i++) {
+      assert_close(s.ax[i], want_ax[i], 0);
+      assert_int_equal(seg[i], want_seg[i]);
+    }
+    assert_int_equal(g.segments, 3);
+    assert_int_equal(g.missing_samples, 3);
+  }
+  /* without t: each empty-cell row is one sample; missing at the end are dropped */
+  write_text_file("gaps_rate.csv", "ax,ay,az\n0,0,0\n,1,1\n ,2,2\n3,3,3\n4,4,\n");
+  assert_int_equal(read_with("gaps_rate.csv", &at_500, &interp, 3, &s, NULL, &g, &diag), LHD_OK);
+  assert_int_equal(s.n, 4);
+  assert_close(s.ax[1], 1.0, 1e-12);
+  assert_close(s.ay[2], 2.0, 1e-12);
+  assert_int_equal(g.gaps, 2);
+  assert_int_equal(g.missing_samples, 3);
+  /* the first two rows fix the step: an empty cell there is an error */
+  write_text_file("gap_start.csv", "t,ax,ay,az\n0,0,0,0\n0.002,,1,1\n0.004,2,2,2\n");
+  lhd_accel_csv *r = NULL;
+  assert_int_equal(lhd_accel_csv_open_with("gap_start.csv", &from_t, &interp, &r, &diag),
+                   LHD_EPARSE);
+  assert_null(r);
+  assert_non_null(strstr(diag.text, "gap_start.csv:3:1: error: an empty cell in the first two"));
+}
+
+/* The task file: relative logs resolved against its folder, hours optional, errors located. */
+static void task_file(void **state) {
+  (void)state;
+  assert_int_equal(mkdir("day", 0755) == 0 || access("day", F_OK) == 0, 1);
+  write_text_file("day/tasks.yaml", "tasks:\n  - {log: a.csv, hours: 2.5}\n  - log: /abs/b.csv\n");
+  lhd_accel_task *t = NULL;
+  size_t n = 0;
+  lhd_diag diag;
+  assert_int_equal(lhd_accel_tasks_load("day/tasks.yaml", &t, &n, &diag), LHD_OK);
+  assert_int_equal(n, 2);
+  assert_string_equal(t[0].log, "day/a.csv");
+  assert_close(t[0].hours, 2.5, 0);
+  assert_string_equal(t[1].log, "/abs/b.csv");
+  assert_true(t[1].hours == 0.0);
+  free(t);
+  write_text_file("day/empty.yaml", "tasks: []\n");
+  assert_int_equal(lhd_accel_tasks_load("day/empty.yaml", &t, &n, &diag), LHD_EPARSE);
+  assert_null(t);
+  assert_non_null(strstr(diag.text, "give at least one task"));
+  write_text_file("day/neg.yaml", "tasks:\n  - {log: a.csv, hours: -1}\n");
+  assert_int_equal(lhd_accel_tasks_load("day/neg.yaml", &t, &n, &diag), LHD_EPARSE);
+  assert_non_null(strstr(diag.text, "(key tasks[0].hours)"));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(good_file),
@@ -344,6 +492,10 @@ int main(void) {
       cmocka_unit_test(long_lines_and_blocks),
       cmocka_unit_test(line_too_long),
       cmocka_unit_test(cell_errors),
+      cmocka_unit_test(units),
+      cmocka_unit_test(separators),
+      cmocka_unit_test(gaps),
+      cmocka_unit_test(task_file),
   };
   return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -59,12 +59,14 @@ static double W_road(const qc_problem *q, double class_offset) {
          LHD_ROAD_N0 * SPEED;
 }
 
-/* Body-bounce frequency (lower root) of the 2-DOF quarter car, Hz. */
-static double bounce_hz(double ks) {
-  double a = MS * MU, b = -(MS * (ks + KT) + MU * ks), c = ks * KT;
+/* Body-bounce frequency (lower root) of the 2-DOF quarter car with sprung mass ms, Hz. */
+static double bounce_hz_of(double ks, double ms) {
+  double a = ms * MU, b = -(ms * (ks + KT) + MU * ks), c = ks * KT;
   double l1 = (-b - sqrt(b * b - 4 * a * c)) / (2 * a);
   return sqrt(l1) / (2 * LHD_PI);
 }
+
+static double bounce_hz(double ks) { return bounce_hz_of(ks, MS); }
 
 static void add_var(lhd_design_problem *p, const char *param, double lo, double hi,
                     enum lhd_scale scale) {
@@ -284,8 +286,8 @@ static void check_quarter_car(const qc_problem *q, const double *x, double ks, d
   road.gd_n0_m3 *= pow(4.0, class_offset);
   lhd_response_input in = {.speed_m_s = SPEED, .road = &road};
   lhd_response_result res = {0};
-  assert_int_equal(lhd_response_evaluate(&v, &model, outs, n_out, &in, LHD_RESPONSE_COVARIANCE, &res),
-                   LHD_OK);
+  assert_int_equal(
+      lhd_response_evaluate(&v, &model, outs, n_out, &in, LHD_RESPONSE_COVARIANCE, &res), LHD_OK);
   assert_close(ev.f[1], res.aw_m_s2[2], 1e-12);
   assert_close(r.exposure.a8_axis_m_s2[2], res.aw_m_s2[2], 1e-12);
   free(outs);
@@ -517,6 +519,78 @@ static void test_evaluate_errors(void **state) {
   lhd_vehicle_free(&q.veh);
 }
 
+/* The operator population on the quarter car, its sprung mass the "seat" body carrying a 75 kg
+ * operator: with operators of 55, 75 and 98 kg the sprung mass is MS - 20, MS, MS + 23. The
+ * closed forms per operator: 3 sigma travel sqrt(W (ms + mu) / (2 c)) x 3, sag ms g / ks, the
+ * bounce frequency; worst = the largest over the operators, weighted = the weighted mean;
+ * constraints always the worst. An air spring re-levels: ks ms / MS, the sag stays MS g / ks. */
+static void test_operator_population(void **state) {
+  (void)state;
+  qc_problem q;
+  qc_setup(&q);
+  fill_quarter_car_problem(&q);
+  q.veh.seat_operator_mass_kg = 75.0;
+  const double kg[3] = {55, 75, 98}, w[3] = {1, 2, 1};
+  lhd_operator_population *pop = &q.ens.operators;
+  pop->n = 3;
+  for (int j = 0; j < 3; j++) pop->operators[j] = (lhd_operator){kg[j], w[j]};
+  double g0 = q.veh.gravity_m_per_s2;
+  for (int air = 0; air < 2; air++)
+    for (int weighted = 0; weighted < 2; weighted++) {
+      pop->objective = weighted ? LHD_OPERATORS_WEIGHTED : LHD_OPERATORS_WORST;
+      snprintf(q.p.air_suspension, sizeof q.p.air_suspension, "%s", air ? "suspension" : "");
+      lhd_design_eval ev;
+      lhd_ensemble_result r;
+      assert_int_equal(lhd_design_evaluate(&q.p, NULL, &ev, &r, NULL), LHD_OK);
+      assert_int_equal(ev.n_operators, 3);
+      double travel[3], worst_travel = 0, mean_travel = 0, worst_sag = -INFINITY;
+      double worst_band = -INFINITY;
+      for (int j = 0; j < 3; j++) {
+        double ms = MS + kg[j] - 75.0, ks = air ? KS * ms / MS : KS;
+        travel[j] = 3 * sqrt(W_road(&q, 0) * (ms + MU) / (2 * CS));
+        assert_close(ev.operator_f[j][0], travel[j], 1e-3);
+        worst_travel = fmax(worst_travel, travel[j]);
+        mean_travel += w[j] / 4 * travel[j];
+        worst_sag = fmax(worst_sag, ms * g0 / ks - 0.1);
+        double f = bounce_hz_of(ks, ms);
+        worst_band = fmax(worst_band, fmin(f - 1.0, 1.5 - f));
+      }
+      /* the heaviest operator rides the most travel and governs */
+      assert_int_equal(ev.governing_operator, 2);
+      assert_close(ev.f[0], weighted ? mean_travel : worst_travel, 1e-3);
+      assert_close_abs(ev.g[0], worst_travel - 0.05, 1e-3 * worst_travel);
+      assert_close_abs(ev.g[2], worst_sag, 1e-12);
+      if (air) assert_close_abs(ev.g[2], MS * g0 / KS - 0.1, 1e-12);
+      assert_close_abs(ev.g[3], worst_band, 1e-10);
+      /* the governing operator's ensemble comes back */
+      assert_close(r.aw_m_s2[0][2], ev.operator_a8_axis_m_s2[2][2], 1e-12);
+      lhd_ensemble_result_free(&r);
+    }
+  /* one operator of the vehicle file's own mass is the vehicle as written, bit for bit */
+  lhd_design_eval one, none;
+  pop->n = 1;
+  pop->operators[0] = (lhd_operator){75.0, 1.0};
+  q.p.air_suspension[0] = '\0';
+  assert_int_equal(lhd_design_evaluate(&q.p, NULL, &one, NULL, NULL), LHD_OK);
+  pop->n = 0;
+  assert_int_equal(lhd_design_evaluate(&q.p, NULL, &none, NULL, NULL), LHD_OK);
+  assert_true(one.f[0] == none.f[0] && one.f[1] == none.f[1]);
+  for (size_t c = 0; c < q.p.n_constraints; c++) assert_true(one.g[c] == none.g[c]);
+  /* a seat body lighter than the operator it is said to include leaves a light operator's seat
+     without mass: refused with the reason */
+  pop->n = 1;
+  pop->operators[0] = (lhd_operator){40.0, 1.0};
+  q.veh.seat_operator_mass_kg = MS + 50.0;
+  lhd_diag why;
+  assert_int_equal(lhd_design_evaluate(&q.p, NULL, &one, NULL, &why), LHD_EINVAL);
+  assert_non_null(strstr(why.text, "without mass"));
+  q.veh.seat_operator_mass_kg = 0.0;
+  pop->operators[0].mass_kg = 75.0;
+  assert_int_equal(lhd_design_evaluate(&q.p, NULL, &one, NULL, &why), LHD_EINVAL);
+  assert_non_null(strstr(why.text, "operator_mass_kg"));
+  lhd_vehicle_free(&q.veh);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_apply_and_scaling),
@@ -527,6 +601,7 @@ int main(void) {
       cmocka_unit_test(test_static_deflection_load_cases),
       cmocka_unit_test(test_speed_parameters),
       cmocka_unit_test(test_evaluate_errors),
+      cmocka_unit_test(test_operator_population),
   };
   if (enter_scratch_dir()) return 1;
   return cmocka_run_group_tests(tests, NULL, NULL);

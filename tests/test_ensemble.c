@@ -204,7 +204,8 @@ static const char qc_base[] =
     "  - {name: sprung, mass: 250, cg: [0, 0, 0.6], dofs: [z]}\n"
     "  - {name: unsprung, mass: 35, cg: [0, 0, 0.3], dofs: [z]}\n"
     "connections:\n"
-    "  - {name: suspension, a: sprung, b: unsprung, point: [0, 0, 0.45], axis: z, k: 16000, c: 1000}\n"
+    "  - {name: suspension, a: sprung, b: unsprung, point: [0, 0, 0.45], axis: z, k: 16000, c: "
+    "1000}\n"
     "  - {name: tyre, a: unsprung, b: road, point: [0, 0, 0], axis: z, k: 160000}\n"
     "seat: {body: sprung, point: [0, 0, 0.6]}\n";
 
@@ -234,8 +235,8 @@ static void test_force_scale(void **state) {
     assert_int_equal(lhd_ensemble_evaluate(&with, &ens, (enum lhd_response_method)method, 1, &r),
                      LHD_OK);
     lhd_ensemble ens0 = {.scenarios = sc, .n_scenarios = 1};
-    assert_int_equal(lhd_ensemble_evaluate(&without, &ens0, (enum lhd_response_method)method, 1, &r0),
-                     LHD_OK);
+    assert_int_equal(
+        lhd_ensemble_evaluate(&without, &ens0, (enum lhd_response_method)method, 1, &r0), LHD_OK);
     assert_int_equal(r.exposure_valid, 1);
     size_t no = r.n_outputs;
     assert_int_equal(no, r0.n_outputs);
@@ -266,11 +267,12 @@ static void test_method_used_fallback(void **state) {
   (void)state;
   double m = 100, k = 1.0e5, c = 2.0 * sqrt(k * m);
   char text[512];
-  snprintf(text, sizeof text,
-           "name: critical\nbodies:\n  - {name: seat, mass: %g, cg: [0, 0, 1], dofs: [z]}\n"
-           "connections:\n  - {name: spring, a: seat, b: road, point: [0, 0, 0], kz: %g, cz: %.17g}\n"
-           "seat: {body: seat, point: [0, 0, 1]}\n",
-           m, k, c);
+  snprintf(
+      text, sizeof text,
+      "name: critical\nbodies:\n  - {name: seat, mass: %g, cg: [0, 0, 1], dofs: [z]}\n"
+      "connections:\n  - {name: spring, a: seat, b: road, point: [0, 0, 0], kz: %g, cz: %.17g}\n"
+      "seat: {body: seat, point: [0, 0, 1]}\n",
+      m, k, c);
   write_text_file("critical.yaml", text);
   write_text_file("qc_plain.yaml", qc_base);
   lhd_vehicle crit, qc;
@@ -302,6 +304,45 @@ static void test_method_used_fallback(void **state) {
   lhd_vehicle_free(&qc);
 }
 
+/* A scenario with parameter overrides is the vehicle with those values, evaluated alone, bit for
+ * bit; the other scenarios keep the vehicle's own; a rigid direction is released; an unknown
+ * parameter fails that scenario only, with the reason. */
+static void test_scenario_overrides(void **state) {
+  (void)state;
+  write_text_file("beam.yaml", beam_yaml);
+  lhd_vehicle veh, stiff;
+  load("beam.yaml", &veh);
+  load("beam.yaml", &stiff);
+  assert_int_equal(lhd_vehicle_param_set(&stiff, "front.kz", 9e4), LHD_OK);
+  assert_int_equal(lhd_vehicle_param_set(&stiff, "rear.cz", 4e3), LHD_OK);
+  lhd_scenario sc[3] = {scenario(0, 'C', 8.0, 2.0), scenario(0, 'C', 8.0, 3.0),
+                        scenario(0, 'D', 5.0, 1.0)};
+  sc[1].overrides[0] = (lhd_param_value){"front.kz", 9e4};
+  sc[1].overrides[1] = (lhd_param_value){"rear.cz", 4e3};
+  sc[1].n_overrides = 2;
+  lhd_ensemble ens = {.scenarios = sc, .n_scenarios = 3};
+  lhd_ensemble_result r;
+  assert_int_equal(lhd_ensemble_evaluate(&veh, &ens, LHD_RESPONSE_COVARIANCE, 2, &r), LHD_OK);
+  assert_true(r.exposure_valid);
+  double aw[3][3];
+  evaluate_alone(&veh, &sc[0], LHD_RESPONSE_COVARIANCE, aw[0]);
+  evaluate_alone(&stiff, &sc[1], LHD_RESPONSE_COVARIANCE, aw[1]);
+  evaluate_alone(&veh, &sc[2], LHD_RESPONSE_COVARIANCE, aw[2]);
+  for (int s = 0; s < 3; s++)
+    for (int a = 0; a < 3; a++) assert_true(r.aw_m_s2[s][a] == aw[s][a]);
+  assert_true(r.aw_m_s2[1][2] != r.aw_m_s2[0][2]);
+  lhd_ensemble_result_free(&r);
+  sc[1].overrides[1] = (lhd_param_value){"rear.cq", 1.0};
+  assert_int_equal(lhd_ensemble_evaluate(&veh, &ens, LHD_RESPONSE_COVARIANCE, 1, &r), LHD_OK);
+  assert_int_equal(r.status[0], LHD_OK);
+  assert_int_equal(r.status[1], LHD_ENOTFOUND);
+  assert_non_null(strstr(r.reason[1].text, "cannot set rear.cq"));
+  assert_false(r.exposure_valid);
+  lhd_ensemble_result_free(&r);
+  lhd_vehicle_free(&veh);
+  lhd_vehicle_free(&stiff);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_a8_hand_aggregation),
@@ -309,6 +350,7 @@ int main(void) {
       cmocka_unit_test(test_thread_count_independent),
       cmocka_unit_test(test_force_scale),
       cmocka_unit_test(test_method_used_fallback),
+      cmocka_unit_test(test_scenario_overrides),
   };
   if (enter_scratch_dir()) return 1;
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -5,6 +5,8 @@
  * where it stands, a bad mapping or sequence at its key, a missing key at the mapping that
  * lacks it (a flow mapping at its first key, a section at the top of the file), an unknown key
  * at itself.
+ * A seat given by its transmissibility curve is fitted (exact 1-DOF data give back their rates)
+ * and a bad curve is reported at its own file:line:col.
  * Duplicate variables in design and doe.variables and the bounds of doe.seed / points / levels
  * and optimizer.seed / starts are in test_study_file.c. */
 #include <setjmp.h>
@@ -14,8 +16,11 @@
 
 #include <cmocka.h>
 
+#include "column_csv_impl.h"
+#include "lhd_constants.h"
 #include "lhd_error.h"
 #include "lhd_optimization_file.h"
+#include "lhd_seat_fit.h"
 #include "lhd_study_file.h"
 #include "test_helpers.h"
 
@@ -372,7 +377,7 @@ static void test_optimizer_errors(void **state) {
                "seed must be an integer >= 0 (key optimizer.seed)");
   expect_error(OPTIMIZATION, OPT("{tolerance: 1e-6}"), 3, "tolerance",
                "unknown key 'tolerance' (expected one of: algorithm, starts, seed, "
-               "max_evaluations, pareto_points, method, source) (key optimizer)");
+               "max_evaluations, pareto_points, method, gradient, source) (key optimizer)");
 #undef OPT
 }
 
@@ -652,8 +657,8 @@ static void test_retrofit_errors(void **state) {
                "must not be negative, found -0.1 (key retrofit.catalogue[0].stroke)");
   expect_error(RETROFIT, SEAT("{name: a, kz: 5000, cz: 600, price: 900}"), 3, "price",
                "unknown key 'price' (expected one of: name, type, kz, cz, natural_frequency_hz, "
-               "damping_ratio, mass_kg, kx, cx, ky, cy, stroke, source) "
-               "(key retrofit.catalogue[0])");
+               "damping_ratio, mass_kg, transmissibility, kx, cx, ky, cy, stroke, lockable, "
+               "source) (key retrofit.catalogue[0])");
   /* vendor data (the rest of its errors: test_study_file.c) */
   expect_error(RETROFIT,
                SEAT("{name: a, natural_frequency_hz: 1.2, damping_ratio: 0.3, cz: 500, "
@@ -679,6 +684,198 @@ static void test_retrofit_errors(void **state) {
                "unknown algorithm 'newton' (slsqp, mma, cobyla, isres) (key optimizer.algorithm)");
 }
 
+/* ---- retrofit: seats given by a measured transmissibility curve, lockable isolators */
+
+/* A 1-DOF seat's |T| at f: T = (1 + 2i zeta r) / (1 - r^2 + 2i zeta r), r = f / fn. */
+static double t_1dof(double f, double fn, double zeta) {
+  double r = f / fn, a = 1 - r * r, b = 2 * zeta * r;
+  return sqrt((1 + b * b) / (a * a + b * b));
+}
+
+/* Write the 1-DOF curve of (fn, zeta) at 1/12 octave from 0.5 Hz, n points, to path, with the
+ * columns the other way round from the bundled files (any order is allowed). */
+static void write_curve(const char *path, double fn, double zeta, int n) {
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  fprintf(f, "transmissibility,freq_hz\n");
+  for (int i = 0; i < n; i++) {
+    double fr = 0.5 * pow(2.0, i / 12.0);
+    fprintf(f, "%.17g,%.17g\n", t_1dof(fr, fn, zeta), fr);
+  }
+  fclose(f);
+}
+
+static void test_retrofit_curve(void **state) {
+  (void)state;
+  /* the study in a folder of its own, the curve beside it: the path is the study file's */
+  mkdir("sub", 0777);
+  mkdir("sub/seats", 0777);
+  write_curve("sub/seats/c.csv", 1.2, 0.3, 61);
+  char text[4096], vpath[1024];
+  snprintf(text, sizeof text,
+           "name: s\nvehicle: %s\nensemble:\n  scenarios:\n"
+           "    - {name: a, load_case: empty, road: C, speed_kmh: 10, hours: 2}\n"
+           "retrofit:\n  catalogue:\n"
+           "    - {name: v, type: air, transmissibility: seats/c.csv, mass_kg: 98, stroke: 0.12}\n"
+           "    - {name: l, kz: 5000, cz: 600, kx: 190000, cx: 6000, lockable: true}\n"
+           "    - {name: u, kz: 5000, cz: 600, ky: 190000, cy: 6000, lockable: false}\n",
+           bundled_vehicle("r1700g.yaml", vpath, sizeof vpath));
+  write_text_file("sub/study.yaml", text);
+  lhd_study st;
+  lhd_diag msg = {0};
+  int status = lhd_study_file_load("sub/study.yaml", &st, &msg);
+  if (status) fail_msg("%s", msg.text);
+  lhd_retrofit_study *r = calloc(1, sizeof *r);
+  assert_non_null(r);
+  status = lhd_retrofit_file_load("sub/study.yaml", &st, r, &msg);
+  if (status) fail_msg("%s", msg.text);
+  /* fitted to the exact curve of 1.2 Hz, zeta 0.3 with 98 kg: kz = m w^2, cz = 2 zeta m w */
+  const lhd_retrofit_seat *v = &r->catalogue[0];
+  double w = 2 * LHD_PI * 1.2;
+  assert_int_equal(v->type, LHD_SEAT_AIR);
+  assert_close(v->kz_N_per_m, 98 * w * w, 1e-8);
+  assert_close(v->cz_N_s_per_m, 2 * 0.3 * 98 * w, 1e-8);
+  assert_close(v->natural_frequency_hz, 1.2, 1e-8);
+  assert_close(v->damping_ratio, 0.3, 1e-8);
+  assert_true(v->rated_mass_kg == 98 && v->stroke_m == 0.12);
+  assert_string_equal(v->transmissibility_path, "seats/c.csv"); /* as written */
+  assert_int_equal(v->fit_points, 61);
+  assert_true(v->fit_rms_error < 1e-8 && v->fit_max_error < 1e-8);
+  assert_false(v->lockable);
+  assert_true(r->catalogue[1].lockable && !r->catalogue[2].lockable);
+  assert_string_equal(r->catalogue[1].transmissibility_path, ""); /* no curve */
+  assert_true(r->catalogue[1].fit_points == 0 && r->catalogue[1].fit_rms_error == 0);
+  lhd_study_free(&st);
+
+  /* the bundled mechanical seat: a 2-DOF curve whose fit misses by more than 10 % r.m.s. - kept,
+     with its error, not refused; the values are those of the fit of the file's numbers */
+  char csv[1024];
+  snprintf(csv, sizeof csv, "%s/studies/seats/mechanical-seat.csv", LHD_SOURCE_DIR);
+  snprintf(text, sizeof text,
+           "retrofit:\n  catalogue:\n    - {name: m, transmissibility: %s, mass_kg: 98}\n", csv);
+  status = load(RETROFIT, text, &msg, (parsed *)r);
+  if (status) fail_msg("%s", msg.text);
+  FILE *f = fopen(csv, "r");
+  assert_non_null(f);
+  double fr[128], t[128];
+  size_t n = 0;
+  char line[256];
+  assert_non_null(fgets(line, sizeof line, f));
+  assert_string_equal(line, "freq_hz,transmissibility\n");
+  while (n < 128 && fscanf(f, "%lf,%lf", &fr[n], &t[n]) == 2) n++;
+  fclose(f);
+  lhd_seat_fit_input in = {fr, t, n, 98, 0};
+  lhd_seat_fit_result fit;
+  assert_int_equal(lhd_seat_fit(&in, &fit, NULL), LHD_OK);
+  v = &r->catalogue[0];
+  assert_int_equal(v->type, LHD_SEAT_MECHANICAL);
+  assert_true(v->kz_N_per_m == fit.k_N_per_m && v->cz_N_s_per_m == fit.c_N_s_per_m);
+  assert_true(v->fit_rms_error == fit.rms_error && v->fit_max_error == fit.max_error);
+  assert_int_equal(v->fit_points, n);
+  assert_true(v->fit_rms_error > LHD_SEAT_FIT_RMS_LARGE);
+  free(r);
+}
+
+/* Expect the retrofit section `extra` (a catalogue naming curve.csv, written with `csv`) to fail
+ * with "curve.csv:LINE:COL: error: TEXT...". */
+static void expect_curve_error(const char *csv, size_t line, size_t col, const char *text) {
+  write_text_file("curve.csv", csv);
+  lhd_diag msg = {0};
+  int status = load(RETROFIT,
+                    "retrofit:\n  catalogue:\n"
+                    "    - {name: v, transmissibility: curve.csv, mass_kg: 98}\n",
+                    &msg, NULL);
+  char expect[512];
+  snprintf(expect, sizeof expect, "curve.csv:%zu:%zu: error: %s", line, col, text);
+  if (status != LHD_EPARSE || strncmp(msg.text, expect, strlen(expect)))
+    fail_msg("status %d '%s', expected '%s'", status, msg.text, expect);
+  assert_true(msg.line == line && msg.column == col);
+}
+
+static void test_retrofit_curve_errors(void **state) {
+  (void)state;
+  static const char head[] = "freq_hz,transmissibility\n";
+  char csv[2048];
+  /* a curve with a peak: 1.2 Hz, zeta 0.3 at 0.5, 0.8, 1.2, 2, 4, 8 Hz */
+  static const double fr[6] = {0.5, 0.8, 1.2, 2, 4, 8};
+  size_t len = (size_t)snprintf(csv, sizeof csv, "%s", head);
+  for (int i = 0; i < 6; i++)
+    len += (size_t)snprintf(csv + len, sizeof csv - len, "%g,%.6f\n", fr[i],
+                            t_1dof(fr[i], 1.2, 0.3));
+  write_text_file("curve.csv", csv);
+  load_ok(RETROFIT, "retrofit:\n  catalogue:\n"
+                    "    - {name: v, transmissibility: curve.csv, mass_kg: 98}\n");
+  expect_curve_error("freq_hz,transmissibility,phase_deg\n1,1\n", 1, 26,
+                     "the header must be freq_hz,transmissibility (in any order): unknown column "
+                     "'phase_deg'");
+  expect_curve_error("freq_hz\n1\n", 1, 1,
+                     "the header must be freq_hz,transmissibility (in any order): no column "
+                     "'transmissibility'");
+  expect_curve_error("freq_hz,freq_hz\n", 1, 9,
+                     "the header must be freq_hz,transmissibility (in any order): repeated column");
+  expect_curve_error("freq_hz,transmissibility\n0.5,1.1\n0.8,x\n", 3, 5, "not a finite number");
+  expect_curve_error("freq_hz,transmissibility\n0.5,1.1\n0.8,1.2,0\n", 3, 1,
+                     "expected two cells");
+  expect_curve_error("freq_hz,transmissibility\n0.5,1.1\n0.5,1.2\n", 3, 1,
+                     "freq_hz must be strictly ascending");
+  expect_curve_error("transmissibility,freq_hz\n1.1,0.5\n0,0.8\n", 3, 1,
+                     "transmissibility must be positive");
+  expect_curve_error("freq_hz,transmissibility\n-1,1.1\n", 2, 1, "freq_hz must be positive");
+  expect_curve_error("freq_hz,transmissibility\n0.5,1.1\n1,1.5\n2,0.6\n4,0.2\n", 5, 1,
+                     "give at least five rows");
+  /* a line longer than the reader takes, refused where it passes the limit */
+  char *longline = malloc(LHD_COLUMN_CSV_LINE_MAX + 64);
+  assert_non_null(longline);
+  int at = snprintf(longline, 64, "%s0.5,", head);
+  memset(longline + at, '1', LHD_COLUMN_CSV_LINE_MAX);
+  longline[at + LHD_COLUMN_CSV_LINE_MAX] = '\0';
+  expect_curve_error(longline, 2, LHD_COLUMN_CSV_LINE_MAX + 1, "line too long");
+  free(longline);
+  /* errors of the section itself, located in the study file */
+#define SEAT(item) (snprintf(csv, sizeof csv, "retrofit:\n  catalogue:\n    - " item "\n"), csv)
+  expect_error(RETROFIT, SEAT("{name: v, transmissibility: nowhere.csv, mass_kg: 98}"), 3,
+               "nowhere", "cannot read the transmissibility curve 'nowhere.csv' "
+               "(key retrofit.catalogue[0].transmissibility)");
+  expect_error(RETROFIT, SEAT("{name: v, transmissibility: curve.csv}"), 3, "name",
+               "missing key 'mass_kg' (key retrofit.catalogue[0])");
+  expect_error(RETROFIT, SEAT("{name: v, transmissibility: curve.csv, mass_kg: 0}"), 3, "0}",
+               "must be positive, found 0 (key retrofit.catalogue[0].mass_kg)");
+  expect_error(RETROFIT, SEAT("{name: v, transmissibility: '', mass_kg: 98}"), 3, "',",
+               "expected a non-empty string (key retrofit.catalogue[0].transmissibility)");
+  expect_error(RETROFIT, SEAT("{name: v, transmissibility: curve.csv, mass_kg: 98, kz: 5000}"), 3,
+               "5000", "kz does not go with transmissibility: the vertical spring and damper "
+               "are fitted to the curve (key retrofit.catalogue[0].kz)");
+  expect_error(RETROFIT,
+               SEAT("{name: v, transmissibility: curve.csv, mass_kg: 98, damping_ratio: 0.3}"), 3,
+               "0.3", "damping_ratio does not go with transmissibility: the vertical spring and "
+               "damper are fitted to the curve (key retrofit.catalogue[0].damping_ratio)");
+  /* a curve that only isolates (2-8 Hz of the 1.2 Hz seat): the fit is not identifiable */
+  len = (size_t)snprintf(csv, sizeof csv, "%s", head);
+  for (int i = 3; i < 6; i++)
+    for (int k = 0; k < 2; k++) {
+      double x = fr[i] * (1 + 0.4 * k);
+      len += (size_t)snprintf(csv + len, sizeof csv - len, "%g,%.6f\n", x, t_1dof(x, 1.2, 0.3));
+    }
+  write_text_file("curve.csv", csv);
+  char expect[512];
+  double highest = atof(strchr(csv + strlen(head), ',') + 1); /* the first row's, at 2 Hz */
+  snprintf(expect, sizeof expect, "curve.csv: |T| never exceeds 1 (at most %g, at 2 Hz): the "
+           "curve shows no resonance, so the spring and damper cannot be identified from it "
+           "(key retrofit.catalogue[0].transmissibility)", highest);
+  expect_error(RETROFIT, SEAT("{name: v, transmissibility: curve.csv, mass_kg: 98}"), 3,
+               "curve.csv", expect);
+  /* lockable isolators */
+  expect_error(RETROFIT, SEAT("{name: a, kz: 5000, cz: 600, lockable: true}"), 3, "true",
+               "lockable needs kx or ky: only a fore-aft or lateral isolator can be locked "
+               "(key retrofit.catalogue[0].lockable)");
+  expect_error(RETROFIT, SEAT("{name: a, kz: 5000, cz: 600, kx: 0, lockable: false}"), 3,
+               "false", "lockable needs kx or ky: only a fore-aft or lateral isolator can be "
+               "locked (key retrofit.catalogue[0].lockable)");
+  expect_error(RETROFIT, SEAT("{name: a, kz: 5000, cz: 600, kx: 1e5, lockable: 1}"), 3, "1}",
+               "expected true or false (key retrofit.catalogue[0].lockable)");
+#undef SEAT
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_optimization_defaults), cmocka_unit_test(test_optimization_values),
@@ -687,6 +884,7 @@ int main(void) {
       cmocka_unit_test(test_optimizer_errors),      cmocka_unit_test(test_doe),
       cmocka_unit_test(test_sensitivity),           cmocka_unit_test(test_sensitivity_errors),
       cmocka_unit_test(test_retrofit),              cmocka_unit_test(test_retrofit_errors),
+      cmocka_unit_test(test_retrofit_curve),        cmocka_unit_test(test_retrofit_curve_errors),
   };
   if (enter_scratch_dir()) return 1;
   return cmocka_run_group_tests(tests, NULL, NULL);

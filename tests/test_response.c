@@ -263,6 +263,53 @@ static void test_paths_agree_default_vehicle(void **state) {
   check_paths_agree("r1700g.yaml", "loaded_tramming", 'C', 5, LHD_COHERENCE_IDENTICAL);
 }
 
+/* Scenarios that share a model and a speed share the decomposition of its state matrix
+ * (lhd_response_basis, as the ensemble does it): every number is the one a scenario computing its
+ * own gives, to the last bit - on the default vehicle (speed-dependent: rolling tyres) and the
+ * quarter car (not: any speed shares). */
+static void test_shared_basis_bit_identical(void **state) {
+  (void)state;
+  const char *names[2] = {"r1700g.yaml", "quarter-car.yaml"};
+  for (size_t v = 0; v < 2; v++) {
+    char path[1024];
+    lhd_diag msg;
+    lhd_vehicle veh;
+    assert_int_equal(lhd_vehicle_file_load(bundled_vehicle(names[v], path, sizeof path), &veh,
+                                           &msg), LHD_OK);
+    lhd_model m;
+    assert_int_equal(lhd_model_assemble(&veh, 0, &m, NULL), LHD_OK);
+    assert_int_equal(lhd_model_speed_dependent(&m), v == 0);
+    lhd_output *outs;
+    size_t no;
+    assert_int_equal(lhd_response_outputs(&veh, &m, &outs, &no), LHD_OK);
+    lhd_response_basis *basis;
+    assert_int_equal(lhd_response_basis_compute(&m, 4.0, &basis), LHD_OK);
+    double *rms = calloc(2 * no + 2, sizeof *rms);
+    const char classes[2] = {'B', 'D'};
+    /* the basis at 4 m/s serves both roads; the quarter car's also another speed */
+    for (size_t r = 0; r < 2; r++) {
+      lhd_road road;
+      assert_int_equal(lhd_road_iso8608(classes[r], &road), LHD_OK);
+      double speed = v == 1 && r == 1 ? 9.0 : 4.0;
+      lhd_response_input own = {.speed_m_s = speed, .road = &road};
+      lhd_response_input shared = own;
+      shared.basis = basis;
+      lhd_response_result a = {.output_rms = rms}, b = {.output_rms = rms + no + 1};
+      assert_int_equal(lhd_response_evaluate(&veh, &m, outs, no, &own, LHD_RESPONSE_COVARIANCE,
+                                             &a), LHD_OK);
+      assert_int_equal(lhd_response_evaluate(&veh, &m, outs, no, &shared,
+                                             LHD_RESPONSE_COVARIANCE, &b), LHD_OK);
+      assert_memory_equal(a.aw_m_s2, b.aw_m_s2, sizeof a.aw_m_s2);
+      assert_memory_equal(rms, rms + no + 1, no * sizeof *rms);
+    }
+    free(rms);
+    lhd_response_basis_free(basis);
+    free(outs);
+    lhd_model_free(&m);
+    lhd_vehicle_free(&veh);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_quarter_car_closed_form),
@@ -271,6 +318,7 @@ int main(void) {
       cmocka_unit_test(test_critically_damped),
       cmocka_unit_test(test_paths_agree_seed),
       cmocka_unit_test(test_paths_agree_default_vehicle),
+      cmocka_unit_test(test_shared_basis_bit_identical),
   };
   if (enter_scratch_dir()) return 1;
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -17,6 +17,7 @@
 #include "lhd_error.h"
 #include "lhd_response_run.h"
 #include "lhd_road.h"
+#include "lhd_seat_transmission.h"
 #include "lhd_study_file.h"
 #include "test_helpers.h"
 
@@ -94,6 +95,9 @@ static void test_quarter_car(void **state) {
   }
   /* the results do not depend on the threads */
   assert_true(r.ensemble.exposure.a8_m_s2 == ref.exposure.a8_m_s2);
+  /* the quarter car's seat has no base: no transmission */
+  assert_false(r.has_transmission);
+  assert_null(r.transmission.scenarios);
   lhd_ensemble_result_free(&ref);
   lhd_response_run_result_free(&r);
   /* without the tables: the same ensemble, no tables */
@@ -172,6 +176,58 @@ static void test_single_mass(void **state) {
   lhd_study_free(&st);
 }
 
+/* The seat's transmission on the R1700G (its seat has a base): the runner's numbers are those
+ * of lhd_seat_transmission_ensemble_evaluate on the study, bit for bit; its seat-pad PSDs are
+ * the unweighted columns of the PSD table and its seat-pad r.m.s. the ensemble's; without the
+ * tables the same SEAT and no grid. */
+static void test_transmission(void **state) {
+  (void)state;
+  char vehicle[1024];
+  lhd_study st;
+  load_study("r1700g.yaml", bundled_vehicle("r1700g.yaml", vehicle, sizeof vehicle), qc_scenarios,
+             &st);
+  lhd_response_run_options opt = {.control = {.threads = 2}, .psd = 1};
+  lhd_response_run_result r, bare;
+  lhd_diag diag = {0};
+  assert_int_equal(lhd_response_run(&st, &opt, &r, &diag), LHD_OK);
+  lhd_seat_transmission_ensemble ref;
+  assert_int_equal(lhd_seat_transmission_ensemble_evaluate(
+                       &st.vehicle, &st.ensemble, LHD_RESPONSE_COVARIANCE, r.psd_freq_hz,
+                       LHD_RESPONSE_RUN_PSD_POINTS, 1, &ref, &diag),
+                   LHD_OK);
+  opt.psd = 0;
+  assert_int_equal(lhd_response_run(&st, &opt, &bare, &diag), LHD_OK);
+  assert_true(r.has_transmission && bare.has_transmission);
+  const lhd_seat_transmission_ensemble *t = &r.transmission;
+  assert_true(t->valid && ref.valid);
+  assert_int_equal(t->n_freq, LHD_RESPONSE_RUN_PSD_POINTS);
+  assert_int_equal(bare.transmission.n_freq, 0);
+  const size_t nf = LHD_RESPONSE_RUN_PSD_POINTS, row = nf * LHD_RESPONSE_RUN_PSD_COLUMNS;
+  for (size_t s = 0; s <= t->n_scenarios; s++) {
+    /* the scenarios, then the day */
+    const lhd_seat_transmission *a = s < t->n_scenarios ? &t->scenarios[s] : &t->day;
+    const lhd_seat_transmission *b = s < t->n_scenarios ? &ref.scenarios[s] : &ref.day;
+    const lhd_seat_transmission *c = s < t->n_scenarios ? &bare.transmission.scenarios[s]
+                                                        : &bare.transmission.day;
+    assert_memory_equal(a->seat, b->seat, sizeof a->seat);
+    assert_memory_equal(a->seat, c->seat, sizeof a->seat);
+    assert_memory_equal(a->aw_base_m_s2, b->aw_base_m_s2, sizeof a->aw_base_m_s2);
+    assert_memory_equal(a->transmissibility, b->transmissibility,
+                        3 * nf * sizeof *a->transmissibility);
+    if (s == t->n_scenarios) break;
+    const double *table = r.psd + s * row;
+    for (size_t k = 0; k < nf; k++)
+      for (size_t x = 0; x < 3; x++)
+        assert_true(a->psd_seat[3 * k + x] == table[LHD_RESPONSE_RUN_PSD_COLUMNS * k + x]);
+    for (size_t x = 0; x < 3; x++)
+      assert_close(a->aw_seat_m_s2[x], r.ensemble.aw_m_s2[s][x], 1e-12);
+  }
+  lhd_seat_transmission_ensemble_free(&ref);
+  lhd_response_run_result_free(&r);
+  lhd_response_run_result_free(&bare);
+  lhd_study_free(&st);
+}
+
 static void test_failures_and_stop(void **state) {
   (void)state;
   lhd_study st;
@@ -185,7 +241,7 @@ static void test_failures_and_stop(void **state) {
                "  - {name: box, mass: 10, cg: [0, 0, 1], dofs: [x, z]}\n"
                "connections:\n"
                "  - {name: s, a: box, b: road, point: [0, 0, 0], kz: 1e4}\n"
-               "seat: {body: box, point: [0, 0, 1]}\n"));
+               "seat: {body: box, point: [0, 0, 1], base: {body: box, point: [0, 0, 0.5]}}\n"));
   load_study("free-study.yaml", vehicle,
              "    - {name: s, load_case: empty, road: C, speed_kmh: 10, hours: 1}\n", &st);
   lhd_response_run_options opt = {.psd = 1, .bodies = 1};
@@ -200,6 +256,12 @@ static void test_failures_and_stop(void **state) {
   assert_int_equal(r.psd_status[0], LHD_ESINGULAR);
   assert_true(isnan(r.psd[0]));
   assert_int_equal(r.point_status[0], LHD_ESINGULAR);
+  /* the seat transmission records the same failure and has no day */
+  assert_true(r.has_transmission);
+  assert_int_equal(r.transmission.status[0], LHD_ESINGULAR);
+  assert_non_null(strstr(r.transmission.reason[0].text, "nothing restrains motion along box.x"));
+  assert_false(r.transmission.valid);
+  assert_null(r.transmission.day.psd_seat);
   lhd_response_run_result_free(&r);
   lhd_study_free(&st);
   /* the stop flag: the ensemble is evaluated, the tables are not */
@@ -219,6 +281,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_quarter_car),
       cmocka_unit_test(test_single_mass),
+      cmocka_unit_test(test_transmission),
       cmocka_unit_test(test_failures_and_stop),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

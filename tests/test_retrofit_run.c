@@ -135,14 +135,15 @@ static void test_catalogue(void **state) {
     assert_int_equal(o->status, LHD_OK);
     assert_string_equal(o->reason, "");
     assert_true(o->stroke_m == stroke);
-    assert_close(o->a8_m_s2, d.a8, 1e-12);
-    assert_close(o->travel_m, d.travel, 1e-9);
+    assert_close(o->outcome.a8_m_s2, d.a8, 1e-12);
+    assert_close(o->outcome.travel_m, d.travel, 1e-9);
     assert_close(o->travel_limit_m, d.limit, 1e-15);
-    assert_int_equal(o->feasible, d.feasible);
-    assert_close(o->a8_change_percent, 100 * (d.a8 / r.options[0].a8_m_s2 - 1), 1e-9);
-    assert_close(o->eu.hours_to_a8_action, HOURS * pow(0.5 / d.a8, 2), 1e-9);
-    assert_close(o->eu.hours_to_a8_limit, HOURS * pow(1.15 / d.a8, 2), 1e-9);
-    assert_int_equal(o->eu.a8_action_exceeded, d.a8 > 0.5);
+    assert_int_equal(o->outcome.feasible, d.feasible);
+    assert_close(o->outcome.a8_change_percent, 100 * (d.a8 / r.options[0].outcome.a8_m_s2 - 1),
+                 1e-9);
+    assert_close(o->outcome.eu.hours_to_a8_action, HOURS * pow(0.5 / d.a8, 2), 1e-9);
+    assert_close(o->outcome.eu.hours_to_a8_limit, HOURS * pow(1.15 / d.a8, 2), 1e-9);
+    assert_int_equal(o->outcome.eu.a8_action_exceeded, d.a8 > 0.5);
     if (i && d.feasible && d.a8 < lowest) {
       lowest = d.a8;
       expect = i;
@@ -157,6 +158,19 @@ static void test_catalogue(void **state) {
   lhd_study_free(&l.study);
 }
 
+/* The catalogue reduced to a mechanical and an air seat with the same data (rated at rated_kg),
+ * no continuous search. */
+static void mechanical_and_air(loaded *l, double kz, double cz, double rated_kg) {
+  l->rs.continuous = 0;
+  l->rs.n_catalogue = 2;
+  for (int k = 0; k < 2; k++) {
+    lhd_retrofit_seat *seat = &l->rs.catalogue[k];
+    *seat = (lhd_retrofit_seat){.type = k ? LHD_SEAT_AIR : LHD_SEAT_MECHANICAL,
+                                .kz_N_per_m = kz, .cz_N_s_per_m = cz, .rated_mass_kg = rated_kg};
+    snprintf(seat->name, sizeof seat->name, "%s", k ? "air" : "mechanical");
+  }
+}
+
 /* An air seat re-levels to the suspended mass (the quarter car's sprung 250 kg): rated at
  * 125 kg with 1.2 Hz, its spring on this machine is 250 (2 pi 1.2)^2 - the same natural
  * frequency - while a mechanical one with the same data keeps 125 (2 pi 1.2)^2; both keep the
@@ -165,27 +179,20 @@ static void test_air_seat_relevels(void **state) {
   (void)state;
   loaded l;
   load(&l);
-  l.rs.continuous = 0;
-  l.rs.n_catalogue = 2;
   double w = 2 * LHD_PI * 1.2;
-  for (int k = 0; k < 2; k++) {
-    lhd_retrofit_seat *seat = &l.rs.catalogue[k];
-    *seat = (lhd_retrofit_seat){.type = k ? LHD_SEAT_AIR : LHD_SEAT_MECHANICAL,
-                                .kz_N_per_m = 125 * w * w, .cz_N_s_per_m = 900,
-                                .rated_mass_kg = 125};
-    snprintf(seat->name, sizeof seat->name, "%s", k ? "air" : "mechanical");
-  }
+  mechanical_and_air(&l, 125 * w * w, 900, 125);
   lhd_retrofit_run_result r;
   run(&l, 1, &r);
   assert_close(r.options[1].kz_N_per_m, 125 * w * w, 1e-15);
   assert_close(r.options[2].kz_N_per_m, MS * w * w, 1e-12);
   assert_true(r.options[2].cz_N_s_per_m == 900);
   direct d = evaluate_direct(&l.study, MS * w * w, 900, STROKE);
-  assert_close(r.options[2].a8_m_s2, d.a8, 1e-12);
+  assert_close(r.options[2].outcome.a8_m_s2, d.a8, 1e-12);
   for (size_t i = 0; i < r.n_options; i++) {
-    assert_int_equal(r.options[i].a8_axis, 2);
-    assert_true(r.options[i].a8_axis_m_s2[2] == r.options[i].a8_m_s2);
-    assert_true(r.options[i].a8_axis_m_s2[0] == 0 && r.options[i].a8_axis_m_s2[1] == 0);
+    assert_int_equal(r.options[i].outcome.a8_axis, 2);
+    assert_true(r.options[i].outcome.a8_axis_m_s2[2] == r.options[i].outcome.a8_m_s2);
+    assert_true(r.options[i].outcome.a8_axis_m_s2[0] == 0 &&
+                r.options[i].outcome.a8_axis_m_s2[1] == 0);
   }
   lhd_retrofit_run_result_free(&r);
   lhd_study_free(&l.study);
@@ -209,33 +216,34 @@ static void test_continuous(void **state) {
   assert_int_equal(r.n_options, 2 + l.rs.n_catalogue);
   const lhd_retrofit_option *opt = &r.options[r.n_options - 1];
   print_message("%s: kz %.6g cz %.8g (closed form %.8g), a8 %.6f\n", opt->name, opt->kz_N_per_m,
-                opt->cz_N_s_per_m, cl, opt->a8_m_s2);
+                opt->cz_N_s_per_m, cl, opt->outcome.a8_m_s2);
   assert_memory_equal(opt->name, "optimal (", 9);
   assert_null(strstr(opt->name, "vertical kept")); /* the current seat is infeasible */
-  assert_false(r.options[0].feasible);
+  assert_false(r.options[0].outcome.feasible);
   assert_int_equal(opt->status, LHD_OK);
-  assert_true(opt->feasible);
+  assert_true(opt->outcome.feasible);
   assert_close(opt->kz_N_per_m, KZ_LOWER, 1e-6);
   assert_close(opt->cz_N_s_per_m, cl, 1e-4);
-  assert_close(opt->a8_m_s2, at.a8, 1e-5);
+  assert_close(opt->outcome.a8_m_s2, at.a8, 1e-5);
   for (size_t i = 1; i + 1 < r.n_options; i++) {
     const lhd_retrofit_option *o = &r.options[i];
     int inside = o->kz_N_per_m >= KZ_LOWER && o->kz_N_per_m <= KZ_UPPER &&
                  o->cz_N_s_per_m >= CZ_LOWER && o->cz_N_s_per_m <= CZ_UPPER;
-    if (o->feasible && inside && o->stroke_m == STROKE)
-      assert_true(opt->a8_m_s2 <= o->a8_m_s2 * (1 + 1e-9));
+    if (o->outcome.feasible && inside && o->stroke_m == STROKE)
+      assert_true(opt->outcome.a8_m_s2 <= o->outcome.a8_m_s2 * (1 + 1e-9));
   }
   /* recommended: the lowest A(8) among the feasible catalogue seats (a seat one can buy);
      best_overall: the lowest of every feasible option (here a catalogue seat with a longer
      stroke than the continuous search may use) */
   size_t catalogue_end = 1 + l.rs.n_catalogue;
   for (size_t i = 1; i < r.n_options; i++) {
-    if (!r.options[i].feasible) continue;
-    assert_true(r.options[r.best_overall].a8_m_s2 <= r.options[i].a8_m_s2);
-    if (i < catalogue_end) assert_true(r.options[r.recommended].a8_m_s2 <= r.options[i].a8_m_s2);
+    if (!r.options[i].outcome.feasible) continue;
+    assert_true(r.options[r.best_overall].outcome.a8_m_s2 <= r.options[i].outcome.a8_m_s2);
+    if (i < catalogue_end)
+      assert_true(r.options[r.recommended].outcome.a8_m_s2 <= r.options[i].outcome.a8_m_s2);
   }
-  assert_true(r.recommended < catalogue_end && r.options[r.recommended].feasible);
-  assert_true(r.options[r.best_overall].feasible);
+  assert_true(r.recommended < catalogue_end && r.options[r.recommended].outcome.feasible);
+  assert_true(r.options[r.best_overall].outcome.feasible);
 
   run(&l, 2, &r2);
   assert_int_equal(r2.n_options, r.n_options);
@@ -243,12 +251,24 @@ static void test_continuous(void **state) {
   for (size_t i = 0; i < r.n_options; i++) {
     const lhd_retrofit_option *a = &r.options[i], *b = &r2.options[i];
     assert_string_equal(a->name, b->name);
-    const double va[] = {a->kz_N_per_m, a->cz_N_s_per_m, a->stroke_m, a->a8_m_s2,
-                         a->a8_vector_m_s2, a->vdv8_m_s175, a->travel_m, a->eu.hours_to_a8_action};
-    const double vb[] = {b->kz_N_per_m, b->cz_N_s_per_m, b->stroke_m, b->a8_m_s2,
-                         b->a8_vector_m_s2, b->vdv8_m_s175, b->travel_m, b->eu.hours_to_a8_action};
+    const double va[] = {a->kz_N_per_m,
+                         a->cz_N_s_per_m,
+                         a->stroke_m,
+                         a->outcome.a8_m_s2,
+                         a->outcome.a8_vector_m_s2,
+                         a->outcome.vdv8_m_s175,
+                         a->outcome.travel_m,
+                         a->outcome.eu.hours_to_a8_action};
+    const double vb[] = {b->kz_N_per_m,
+                         b->cz_N_s_per_m,
+                         b->stroke_m,
+                         b->outcome.a8_m_s2,
+                         b->outcome.a8_vector_m_s2,
+                         b->outcome.vdv8_m_s175,
+                         b->outcome.travel_m,
+                         b->outcome.eu.hours_to_a8_action};
     assert_memory_equal(va, vb, sizeof va);
-    assert_int_equal(a->feasible, b->feasible);
+    assert_int_equal(a->outcome.feasible, b->outcome.feasible);
   }
   lhd_retrofit_run_result_free(&r2);
 
@@ -281,7 +301,7 @@ static void test_vertical_kept(void **state) {
   const lhd_retrofit_option *opt = &r.options[r.n_options - 1];
   assert_non_null(strstr(opt->name, ", vertical kept"));
   assert_true(opt->kz_N_per_m == kz && opt->cz_N_s_per_m == cz);
-  assert_close(opt->a8_m_s2, current.a8, 1e-12);
+  assert_close(opt->outcome.a8_m_s2, current.a8, 1e-12);
   lhd_retrofit_run_result_free(&r);
   lhd_study_free(&l.study);
 }
@@ -308,6 +328,139 @@ static void test_current_seat_without_stroke(void **state) {
   lhd_study_free(&l.study);
 }
 
+/* The operator population on the quarter car, its sprung body carrying a 75 kg operator:
+ * operators of 55 and 98 kg make the sprung mass MS - 20 and MS + 23. Each operator's travel
+ * meets the closed form 3 sqrt(W (ms + mu) / (2 c)); the option's outcome is the worst
+ * operator's; the mechanical seat keeps its rate (its natural frequency falls with the mass),
+ * the air seat re-levels (its rate follows the mass, the natural frequency stays). */
+static void test_operator_population(void **state) {
+  (void)state;
+  loaded l;
+  load(&l);
+  double w = 2 * LHD_PI * 1.2;
+  mechanical_and_air(&l, MS * w * w, 2500, MS);
+  l.study.vehicle.seat_operator_mass_kg = 75;
+  lhd_operator_population *pop = &l.study.ensemble.operators;
+  const double kg[2] = {55, 98};
+  pop->n = 2;
+  for (int j = 0; j < 2; j++) pop->operators[j] = (lhd_operator){kg[j], 1.0};
+  lhd_retrofit_run_result r;
+  run(&l, 1, &r);
+  double W = 2 * LHD_PI * LHD_PI * 256e-6 * LHD_ROAD_N0 * LHD_ROAD_N0 * 10.0;
+  for (size_t i = 1; i < 3; i++) {
+    const lhd_retrofit_option *o = &r.options[i];
+    assert_int_equal(o->status, LHD_OK);
+    assert_int_equal(o->n_operators, 2);
+    double worst = 0, travel = 0;
+    for (int j = 0; j < 2; j++) {
+      const lhd_retrofit_operator *op = &o->operators[j];
+      double ms = MS + kg[j] - 75;
+      assert_true(op->mass_kg == kg[j] && op->weight == 0.5);
+      assert_close(op->outcome.travel_m, 3 * sqrt(W * (ms + MU) / (2 * 2500)), 1e-3);
+      double k = o->air ? MS * w * w * ms / MS : MS * w * w;
+      assert_close(op->kz_N_per_m, k, 1e-12);
+      assert_close(op->natural_frequency_hz, sqrt(k / ms) / (2 * LHD_PI), 1e-12);
+      assert_close(op->damping_ratio, 2500 / (2 * sqrt(k * ms)), 1e-12);
+      if (o->air) assert_close(op->natural_frequency_hz, 1.2, 1e-12);
+      worst = fmax(worst, op->outcome.a8_m_s2);
+      travel = fmax(travel, op->outcome.travel_m);
+    }
+    assert_true(o->outcome.a8_m_s2 == worst);
+    assert_true(o->outcome.travel_m == travel);
+    assert_true(o->outcome.a8_m_s2 ==
+                o->operators[o->governing_operator].outcome.a8_m_s2);
+  }
+  /* the mechanical seat's natural frequency falls with the operator's mass, the air seat's not */
+  assert_true(r.options[1].operators[0].natural_frequency_hz >
+              r.options[1].operators[1].natural_frequency_hz);
+  lhd_retrofit_run_result_free(&r);
+  lhd_study_free(&l.study);
+}
+
+/* A cab on a fore-aft spring, shaken fore-aft by an operating force, with a seat that has a
+ * fore-aft compliance; a catalogue seat with a soft lockable fore-aft isolator. In the scenario
+ * that locks the isolators the seat rides on the current seat's fore-aft rates, in the other on
+ * the isolator: the option's A(8) is the daily aggregation of the two directly evaluated
+ * scenarios, each on its own machine. A seat that cannot be locked keeps the isolator in both. */
+static const char CAB_VEHICLE[] =
+    "name: cab-seat\n"
+    "bodies:\n"
+    "  - {name: cab, mass: 800, cg: [0, 0, 1.5], dofs: [x, z]}\n"
+    "  - {name: seat, mass: 100, cg: [0, 0, 2.0], dofs: [x, z]}\n"
+    "connections:\n"
+    "  - {name: tyre, a: cab, b: road, point: [0, 0, 0], kz: 3.0e5, cz: 3000}\n"
+    "  - {name: drive, a: cab, b: ground, point: [0, 0, 1.5], kx: 2.0e5, cx: 2000}\n"
+    "  - {name: seat, a: seat, b: cab, point: [0, 0, 1.8], kz: 12000, cz: 800, kx: 60000,\n"
+    "     cx: 800, stroke: 0.1}\n"
+    "operating_forces:\n"
+    "  - {name: surge, body: cab, point: [0, 0, 1.5], direction: x, rms: 1500, centre_hz: 3,\n"
+    "     damping_ratio: 0.5}\n"
+    "seat: {body: seat, point: [0, 0, 2.0]}\n";
+
+static const char CAB_STUDY[] =
+    "name: lock\n"
+    "vehicle: cab-seat.yaml\n"
+    "ensemble:\n"
+    "  scenarios:\n"
+    "    - {name: haul, load_case: empty, road: C, speed_kmh: 10, hours: 3}\n"
+    "    - {name: dig, load_case: empty, road: D, speed_kmh: 3, hours: 2, seat_isolators: locked}\n"
+    "retrofit:\n"
+    "  seat: seat\n"
+    "  catalogue:\n"
+    "    - {name: lockable, kz: 8000, cz: 700, kx: 5000, cx: 900, lockable: true}\n"
+    "    - {name: fixed, kz: 8000, cz: 700, kx: 5000, cx: 900}\n";
+
+static void test_lockable_isolators(void **state) {
+  (void)state;
+  write_text_file("cab-seat.yaml", CAB_VEHICLE);
+  write_text_file("lock.yaml", CAB_STUDY);
+  loaded l;
+  lhd_diag diag;
+  int status = lhd_study_file_load("lock.yaml", &l.study, &diag);
+  if (!status) status = lhd_retrofit_file_load("lock.yaml", &l.study, &l.rs, &diag);
+  if (status) print_error("%s\n", diag.text);
+  assert_int_equal(status, LHD_OK);
+  assert_true(l.study.ensemble.scenarios[1].isolators_locked);
+  assert_true(l.rs.catalogue[0].lockable && !l.rs.catalogue[1].lockable);
+  lhd_retrofit_run_result r;
+  run(&l, 1, &r);
+  /* direct: each scenario alone on the machine with the seat it rides on there */
+  double a8_axis[2][3] = {{0}};
+  for (int lockable = 0; lockable < 2; lockable++) {
+    double sum[3] = {0};
+    for (size_t s = 0; s < 2; s++) {
+      lhd_vehicle v;
+      assert_int_equal(lhd_vehicle_copy(&l.study.vehicle, &v), LHD_OK);
+      int locked = lockable && s == 1;
+      assert_int_equal(lhd_vehicle_param_set(&v, "seat.kz", 8000), LHD_OK);
+      assert_int_equal(lhd_vehicle_param_set(&v, "seat.cz", 700), LHD_OK);
+      assert_int_equal(lhd_vehicle_param_set(&v, "seat.kx", locked ? 60000 : 5000), LHD_OK);
+      assert_int_equal(lhd_vehicle_param_set(&v, "seat.cx", locked ? 800 : 900), LHD_OK);
+      lhd_ensemble one = {.scenarios = &l.study.ensemble.scenarios[s], .n_scenarios = 1};
+      lhd_ensemble_result e;
+      assert_int_equal(lhd_ensemble_evaluate(&v, &one, LHD_RESPONSE_COVARIANCE, 1, &e), LHD_OK);
+      assert_int_equal(e.status[0], LHD_OK);
+      for (int a = 0; a < 3; a++)
+        sum[a] += e.aw_m_s2[0][a] * e.aw_m_s2[0][a] * l.study.ensemble.scenarios[s].hours;
+      lhd_ensemble_result_free(&e);
+      lhd_vehicle_free(&v);
+    }
+    const double k[3] = {1.4, 1.4, 1.0};
+    for (int a = 0; a < 3; a++) a8_axis[lockable][a] = k[a] * sqrt(sum[a] / 8.0);
+  }
+  const lhd_retrofit_option *lock = &r.options[1], *fixed = &r.options[2];
+  assert_int_equal(lock->status, LHD_OK);
+  assert_int_equal(fixed->status, LHD_OK);
+  for (int a = 0; a < 3; a++) {
+    assert_close(lock->outcome.a8_axis_m_s2[a], a8_axis[1][a], 1e-10);
+    assert_close(fixed->outcome.a8_axis_m_s2[a], a8_axis[0][a], 1e-10);
+  }
+  /* locking changes the fore-aft exposure (the check is not vacuous) */
+  assert_true(fabs(a8_axis[1][0] / a8_axis[0][0] - 1) > 1e-3);
+  lhd_retrofit_run_result_free(&r);
+  lhd_study_free(&l.study);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_catalogue),
@@ -315,6 +468,8 @@ int main(void) {
       cmocka_unit_test(test_continuous),
       cmocka_unit_test(test_vertical_kept),
       cmocka_unit_test(test_current_seat_without_stroke),
+      cmocka_unit_test(test_operator_population),
+      cmocka_unit_test(test_lockable_isolators),
   };
   if (enter_scratch_dir()) return 1;
   return cmocka_run_group_tests(tests, NULL, NULL);

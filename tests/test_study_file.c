@@ -223,8 +223,9 @@ static void test_damping_ratio_constraint(void **state) {
       "objectives: [a8, a8_vector]\n"                           /* 8 */
       "constraints:\n";                                         /* 9 */
   char text[1024];
-  snprintf(text, sizeof text, "%s%s", head,
-           "  - {name: seat_zeta, type: damping_ratio, connection: seat, lower: 0.2, upper: 0.5}\n");
+  snprintf(
+      text, sizeof text, "%s%s", head,
+      "  - {name: seat_zeta, type: damping_ratio, connection: seat, lower: 0.2, upper: 0.5}\n");
   assert_int_equal(load_section(OPTIMIZATION, text, &msg), LHD_OK);
   snprintf(text, sizeof text, "%s%s", head,
            "  - {name: seat_zeta, type: damping_ratio, connection: seat}\n");
@@ -369,14 +370,16 @@ static void test_fuzz_corpus(void **state) {
     snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
     lhd_vehicle veh;
     int status = lhd_vehicle_file_load(path, &veh, &msg);
-    if (status != LHD_EPARSE || strncmp(msg.text, path, strlen(path)) || !strstr(msg.text, ": error: ")) {
+    if (status != LHD_EPARSE || strncmp(msg.text, path, strlen(path)) ||
+        !strstr(msg.text, ": error: ")) {
       print_error("vehicle loader, %s: status %d, message '%s'\n", e->d_name, status, msg.text);
       fail();
     }
     lhd_study st;
     lhd_diag_clear(&msg);
     status = lhd_study_file_load(path, &st, &msg);
-    if (status != LHD_EPARSE || strncmp(msg.text, path, strlen(path)) || !strstr(msg.text, ": error: ")) {
+    if (status != LHD_EPARSE || strncmp(msg.text, path, strlen(path)) ||
+        !strstr(msg.text, ": error: ")) {
       print_error("study loader, %s: status %d, message '%s'\n", e->d_name, status, msg.text);
       fail();
     }
@@ -462,6 +465,56 @@ static void on_alarm(int sig) {
   _exit(1);
 }
 
+/* The operator population: the default one for a vehicle whose seat names its operator's mass,
+ * a given one with weights and the weighted objective, and the errors. */
+static void test_operators(void **state) {
+  (void)state;
+  lhd_diag msg;
+  lhd_study st;
+  assert_int_equal(load_study_text("ops", NULL, scenario, NULL, &msg, &st), LHD_OK);
+  const lhd_operator_population *pop = &st.ensemble.operators;
+  assert_int_equal(pop->n, 3);
+  assert_true(pop->operators[0].mass_kg == 55 && pop->operators[1].mass_kg == 75 &&
+              pop->operators[2].mass_kg == 98 && pop->operators[1].weight == 1);
+  assert_int_equal(pop->objective, LHD_OPERATORS_WORST);
+  lhd_study_free(&st);
+  assert_int_equal(load_study_text("ops", NULL, scenario,
+                                   "operators: [{mass_kg: 60, weight: 0.2}, {mass_kg: 110}]\n"
+                                   "operator_objective: weighted\n",
+                                   &msg, &st),
+                   LHD_OK);
+  pop = &st.ensemble.operators;
+  assert_int_equal(pop->n, 2);
+  assert_true(pop->operators[0].mass_kg == 60 && pop->operators[0].weight == 0.2);
+  assert_true(pop->operators[1].mass_kg == 110 && pop->operators[1].weight == 1);
+  assert_int_equal(pop->objective, LHD_OPERATORS_WEIGHTED);
+  lhd_study_free(&st);
+  /* the quarter car's seat names no operator: no default population, a given one refused */
+  char vpath[1024];
+  const char *qc = bundled_vehicle("quarter-car.yaml", vpath, sizeof vpath);
+  const char qc_scenario[] = "{name: a, load_case: empty, road: C, speed_kmh: 10, hours: 2}";
+  assert_int_equal(load_study_text("qc", qc, qc_scenario, NULL, &msg, &st), LHD_OK);
+  assert_int_equal(st.ensemble.operators.n, 0);
+  lhd_study_free(&st);
+  assert_error(load_study_text("qc", qc, qc_scenario, "operators: [{mass_kg: 70}]\n", &msg, NULL),
+               msg,
+               "study.yaml:6:1: error: operators: vehicle quarter-car does not say which "
+               "operator mass its seat body includes (seat: operator_mass_kg) (key operators)");
+  assert_error(load_study_text("ops", NULL, scenario, "operators: []\n", &msg, NULL), msg,
+               "study.yaml:6:1: error: operators: give 1 to 8 operators, found 0 (key operators)");
+  assert_error(load_study_text("ops", NULL, scenario, "operators: [{mass_kg: -5}]\n", &msg, NULL),
+               msg,
+               "study.yaml:6:23: error: must be positive, found -5 (key operators[0].mass_kg)");
+  assert_error(load_study_text("ops", NULL, scenario, "operators: [{mass: 70}]\n", &msg, NULL),
+               msg,
+               "study.yaml:6:14: error: unknown key 'mass' (expected one of: mass_kg, weight, "
+               "source) (key operators[0])");
+  assert_error(load_study_text("ops", NULL, scenario, "operator_objective: mean\n", &msg, NULL),
+               msg,
+               "study.yaml:6:21: error: operator_objective must be worst or weighted (key "
+               "operator_objective)");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_study_name),
@@ -474,6 +527,7 @@ int main(void) {
       cmocka_unit_test(test_integer_options),
       cmocka_unit_test(test_fuzz_corpus),
       cmocka_unit_test(test_quadratic_inputs),
+      cmocka_unit_test(test_operators),
   };
   /* a hang in a loader fails the test instead of stalling ctest */
   signal(SIGALRM, on_alarm);

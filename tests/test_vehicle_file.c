@@ -135,6 +135,8 @@ static void test_valid_file(void **state) {
   assert_int_equal(veh.n_operating_forces, 0);
   assert_null(veh.operating_forces);
   assert_true(veh.seat_yaw_deg == 0.0);
+  assert_int_equal(veh.seat_base_body, -1);
+  assert_true(veh.seat_operator_mass_kg == 0.0);
   lhd_vehicle_free(&veh);
 }
 
@@ -338,11 +340,41 @@ static void test_payload_and_seat(void **state) {
 }
 
 
+
 /* Provenance note recorded for key path `key`, or NULL. */
 static const char *source_of(const lhd_vehicle *veh, const char *key) {
   for (size_t i = 0; i < veh->n_provenance; i++)
     if (!strcmp(veh->provenance[i].key, key)) return veh->provenance[i].source;
   return NULL;
+}
+
+/* The seat's base point and operator mass: values, sources, the point's {value, source} form. */
+static void test_seat_base(void **state) {
+  (void)state;
+  lhd_diag msg;
+  assert_int_equal(load_edit(ext, "yaw_deg: -90",
+                             "yaw_deg: -90, base: {body: frame, point: {value: [0.5, 0.25, 1.2], "
+                             "source: floor plate}, source: base accelerometer}, "
+                             "operator_mass_kg: {value: 98, source: heavy operator}",
+                             &msg),
+                   LHD_OK);
+  lhd_vehicle veh;
+  assert_int_equal(lhd_vehicle_file_load("variant.yaml", &veh, &msg), LHD_OK);
+  assert_int_equal(veh.seat_body, 1);
+  assert_int_equal(veh.seat_base_body, 0);
+  assert_true(veh.seat_base_point_m[0] == 0.5 && veh.seat_base_point_m[1] == 0.25 &&
+              veh.seat_base_point_m[2] == 1.2);
+  assert_true(veh.seat_operator_mass_kg == 98.0);
+  assert_string_equal(source_of(&veh, "seat.base.point"), "floor plate");
+  assert_string_equal(source_of(&veh, "seat.base"), "base accelerometer");
+  assert_string_equal(source_of(&veh, "seat.operator_mass_kg"), "heavy operator");
+  lhd_vehicle copy;
+  assert_int_equal(lhd_vehicle_copy(&veh, &copy), LHD_OK);
+  assert_int_equal(copy.seat_base_body, 0);
+  assert_memory_equal(copy.seat_base_point_m, veh.seat_base_point_m, sizeof copy.seat_base_point_m);
+  assert_true(copy.seat_operator_mass_kg == 98.0);
+  lhd_vehicle_free(&copy);
+  lhd_vehicle_free(&veh);
 }
 
 static void test_extended_file(void **state) {
@@ -531,7 +563,13 @@ static void test_extended_errors(void **state) {
        "variant.yaml:35:48: error: non-finite number '-.inf' (key seat.yaw_deg)"},
       {"yaw_deg: -90", "yaw: -90", LHD_EPARSE,
        "variant.yaml:35:39: error: unknown key 'yaw' (expected one of: body, point, yaw_deg, "
-       "source) (key seat)"},
+       "base, operator_mass_kg, source) (key seat)"},
+      {"yaw_deg: -90", "yaw_deg: -90, base: {body: deck, point: [0, 0, 1.5]}", LHD_EPARSE,
+       "variant.yaml:35:66: error: seat base on unknown body 'deck' (key seat.base.body)"},
+      {"yaw_deg: -90", "yaw_deg: -90, base: {body: frame}", LHD_EPARSE,
+       "variant.yaml:35:53: error: missing key 'point' (key seat.base)"},
+      {"yaw_deg: -90", "yaw_deg: -90, operator_mass_kg: 0", LHD_EPARSE,
+       "variant.yaml:35:71: error: must be positive, found 0 (key seat.operator_mass_kg)"},
       /* operating forces */
       {"  - name: bucket\n", "  - name: traction\n", LHD_EPARSE,
        "variant.yaml:44:11: error: duplicate name 'traction' in operating_forces "
@@ -767,6 +805,7 @@ int main(void) {
       cmocka_unit_test(test_anchors),
       cmocka_unit_test(test_anchor_errors),
       cmocka_unit_test(test_payload_and_seat),
+      cmocka_unit_test(test_seat_base),
       cmocka_unit_test(test_extended_file),
       cmocka_unit_test(test_extended_errors),
   };

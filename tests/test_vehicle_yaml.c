@@ -63,6 +63,9 @@ static void assert_same_vehicle(const lhd_vehicle *a, const lhd_vehicle *b) {
   assert_int_equal(a->seat_body, b->seat_body);
   assert_memory_equal(a->seat_point_m, b->seat_point_m, sizeof a->seat_point_m);
   assert_true(a->seat_yaw_deg == b->seat_yaw_deg);
+  assert_int_equal(a->seat_base_body, b->seat_base_body);
+  assert_memory_equal(a->seat_base_point_m, b->seat_base_point_m, sizeof a->seat_base_point_m);
+  assert_true(a->seat_operator_mass_kg == b->seat_operator_mass_kg);
   assert_int_equal(a->n_operating_forces, b->n_operating_forces);
   assert_memory_equal(a->operating_forces, b->operating_forces,
                       a->n_operating_forces * sizeof *a->operating_forces);
@@ -99,10 +102,13 @@ static void assert_same_model(const lhd_vehicle *a, const lhd_vehicle *b) {
 
 static void test_round_trip(void **state) {
   (void)state;
+  int with_base = 0, with_operator = 0; /* the seat's base and operator mass are exercised */
   for (size_t f = 0; f < sizeof bundled / sizeof *bundled; f++) {
     char path[1024];
     lhd_vehicle a, b;
     load(bundled_vehicle(bundled[f], path, sizeof path), &a);
+    with_base += a.seat_base_body >= 0;
+    with_operator += a.seat_operator_mass_kg > 0.0;
     write_file("written.yaml", &a, NULL);
     load("written.yaml", &b);
     assert_same_vehicle(&a, &b);
@@ -113,6 +119,7 @@ static void test_round_trip(void **state) {
     lhd_vehicle_free(&a);
     lhd_vehicle_free(&b);
   }
+  assert_true(with_base > 0 && with_operator > 0);
 }
 
 /* A design applied: the new value and the note come back; a text with quotes, a backslash and

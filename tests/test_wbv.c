@@ -432,8 +432,40 @@ static void test_errors(void **state) {
   assert_int_equal(lhd_wbv_caution_assess(NULL, NULL, &c), LHD_EINVAL);
 }
 
+
+/* A record in two pieces, each evaluated on its own and combined, against the whole record:
+ * r.m.s., weighted r.m.s. and VDV are sums of squares and fourth powers, so they agree to
+ * rounding; peak and MTVV are the larger piece's (the loud window lies inside piece 2). */
+static void combine_pieces(void **state) {
+  (void)state;
+  const size_t n1 = 3000, n2 = 5000;
+  double *x = malloc((n1 + n2) * sizeof *x);
+  assert_non_null(x);
+  for (size_t k = 0; k < n1 + n2; k++) {
+    double t = (double)k / RATE;
+    x[k] = 0.2 + sin(TWO_PI * 3.0 * t) * (k > n1 + 1000 && k < n1 + 1500 ? 4.0 : 1.0);
+  }
+  lhd_wbv_axis_metrics whole = metrics_of(x, n1 + n2, 512), parts[2], both;
+  parts[0] = metrics_of(x, n1, 512);
+  parts[1] = metrics_of(x + n1, n2, 512);
+  assert_int_equal(lhd_wbv_axis_metrics_combine(parts, 2, &both), LHD_OK);
+  assert_int_equal(both.samples, n1 + n2);
+  assert_close(both.duration_s, whole.duration_s, 1e-15);
+  assert_close(both.mean_m_s2, whole.mean_m_s2, 1e-12);
+  assert_close(both.rms_m_s2, whole.rms_m_s2, 1e-12);
+  assert_close(both.weighted_rms_m_s2, whole.weighted_rms_m_s2, 1e-12);
+  assert_close(both.vdv_m_s175, whole.vdv_m_s175, 1e-12);
+  assert_close(both.peak_m_s2, whole.peak_m_s2, 0);
+  assert_close(both.mtvv_m_s2, whole.mtvv_m_s2, 1e-12);
+  assert_close(both.crest_factor, whole.peak_m_s2 / whole.weighted_rms_m_s2, 1e-12);
+  assert_int_equal(both.crest_factor_exceeded, whole.crest_factor_exceeded);
+  assert_int_equal(lhd_wbv_axis_metrics_combine(parts, 0, &both), LHD_EINVAL);
+  free(x);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(combine_pieces),
       cmocka_unit_test(test_sine),          cmocka_unit_test(test_sine_burst),
       cmocka_unit_test(test_square_pulses), cmocka_unit_test(test_block_invariance),
       cmocka_unit_test(test_weighted_sine), cmocka_unit_test(test_vector_sum),

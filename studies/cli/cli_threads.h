@@ -11,9 +11,10 @@
 #ifndef LHD_CLI_THREADS_H
 #define LHD_CLI_THREADS_H
 
-/* Call first thing in main(). When OPENBLAS_NUM_THREADS is not set, set it to 1 and re-execute
- * the program (/proc/self/exe) with the same arguments; if that fails, or the variable was
- * set by the user, just limit OpenBLAS to one thread and return. It also lets glibc keep up to
+/* Call first thing in main(). When OPENBLAS_NUM_THREADS or OMP_WAIT_POLICY is not set, set it
+ * (1 thread; PASSIVE: idle OpenMP threads sleep instead of spinning) and re-execute the program
+ * (/proc/self/exe) with the same arguments; if that fails, or the user set both, just limit
+ * OpenBLAS to one thread and return. It also lets glibc keep up to
  * 32 MB of freed heap, so that the work arrays of repeated evaluations are not returned to the
  * system and faulted back in on every call. */
 void cli_threads_single_blas(char **argv);

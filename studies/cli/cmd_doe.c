@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "cli_report.h"
 #include "cli_util.h"
 #include "commands.h"
 #include "lhd_atomic_file.h"
@@ -18,7 +19,7 @@
 #include "lhd_table.h"
 
 static const char usage_text[] =
-    "usage: lhdopt doe STUDY.yaml [--out DIR] [--threads N]\n\n"
+    "usage: lhdopt doe STUDY.yaml [--out DIR] [--threads N] [--report]\n\n"
     "Evaluate the study's `doe` plan (lhs, sobol or factorial over doe.variables, or the\n"
     "design section's variables) over its ensemble: DIR/doe.csv with the inputs, the exposure\n"
     "metrics (A(8) per axis and overall, VDV(8), worst scenario), every constraint value and\n"
@@ -27,7 +28,8 @@ static const char usage_text[] =
     "               the run succeeds; DIR/journal.txt records every evaluation as it\n"
     "               finishes and is kept: run the same command again after a kill and it\n"
     "               resumes, skipping finished points, with identical results\n"
-    "  --threads N  OpenMP threads across points (results do not depend on N)\n";
+    "  --threads N  OpenMP threads across points (results do not depend on N)\n"
+    "  --report     also write DIR/report.html and DIR/figures/ (as lhdopt report DIR)\n";
 
 typedef struct {
   const lhd_doe *doe;
@@ -83,6 +85,7 @@ static void show_progress(void *user, const char *message) {
 }
 
 int lhd_cmd_doe(int argc, char **argv) {
+  int report = cli_report_take_flag(&argc, argv);
   cli_study_args args;
   int parsed = cli_parse_study_args("doe", argc, argv, usage_text, 0, &args);
   if (parsed >= 0) return parsed;
@@ -158,7 +161,7 @@ int lhd_cmd_doe(int argc, char **argv) {
          "%zu failed; %s\n",
          st.name, r.n, r.eval.resumed, r.n - r.eval.resumed, r.eval.seconds, r.n_feasible,
          r.n_failed, path);
-  exit_code = LHD_EXIT_OK;
+  exit_code = report ? cli_report_after("doe", out_dir) : LHD_EXIT_OK;
 done:
   lhd_doe_run_result_free(&r);
   lhd_study_free(&st);

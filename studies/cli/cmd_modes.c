@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_report.h"
 #include "cli_util.h"
 #include "commands.h"
 #include "lhd_atomic_file.h"
@@ -22,7 +23,8 @@ enum format { FORMAT_TABLE, FORMAT_CSV, FORMAT_JSON };
 
 static const char usage_text[] =
     "usage: lhdopt modes VEHICLE.yaml [--load-case NAME] [--speed KMH]\n"
-    "                    [--format table|csv|json] [--export DIR] [--set NAME=VALUE ...]\n\n"
+    "                    [--format table|csv|json] [--export DIR [--report]]\n"
+    "                    [--set NAME=VALUE ...]\n\n"
     "Undamped natural frequencies (K phi = w^2 M phi, series branches locked), damped\n"
     "frequencies and damping ratios (state-space eigenvalues at the speed), relaxation poles\n"
     "(real eigenvalues: time constants), kinetic-energy share per body, strain-energy share\n"
@@ -41,7 +43,9 @@ static const char usage_text[] =
     "                    Bf.csv (operating forces), gravity.csv, series.csv and the\n"
     "                    first-order form at the speed: states.csv, A.csv, B_road.csv,\n"
     "                    B_rate.csv, B_force.csv, pos_basis.csv (docs/vehicle-format.md);\n"
-    "                    DIR is replaced as a whole, or left as it was on an error\n\n"
+    "                    DIR is replaced as a whole, or left as it was on an error\n"
+    "  --report          with --export: also DIR/modes.json (as --format json prints it),\n"
+    "                    DIR/report.html and DIR/figures/ (as lhdopt report DIR)\n\n"
     "VEHICLE may name a bundled file (quarter-car.yaml, seed-6dof.yaml, r1700g.yaml).\n";
 
 #define MAX_BANDS 16
@@ -126,10 +130,11 @@ static int print_csv(const lhd_model *model, const lhd_modes *modes) {
   return status;
 }
 
-static int print_json(const lhd_vehicle *veh, const lhd_model *model, const lhd_modes *modes) {
+static int print_json(FILE *out, const lhd_vehicle *veh, const lhd_model *model,
+                      const lhd_modes *modes) {
   lhd_json json;
   char label[2 * LHD_NAME_MAX];
-  lhd_json_init(&json, stdout);
+  lhd_json_init(&json, out);
   lhd_json_object_begin(&json);
   lhd_json_key(&json, "vehicle");
   lhd_json_string(&json, veh->name);
@@ -422,7 +427,23 @@ static int export_model(const char *dir, const lhd_vehicle *veh, const lhd_model
   return status;
 }
 
+/* --report: the modes as DIR/modes.json (what --format json prints) beside the export, for the
+ * report; reports its own error. */
+static int write_modes_json(const char *dir, const lhd_vehicle *veh, const lhd_model *model,
+                            const lhd_modes *modes) {
+  char path[4096];
+  lhd_atomic_file *f;
+  cli_join_path(path, sizeof path, dir, "modes.json");
+  int status = lhd_atomic_file_open(path, &f);
+  if (!status)
+    status = lhd_atomic_file_finish(f, print_json(lhd_atomic_file_stream(f), veh, model, modes));
+  if (status)
+    cli_error("modes: cannot write %s: %s", path, lhd_atomic_file_strerror(status, errno));
+  return status;
+}
+
 int lhd_cmd_modes(int argc, char **argv) {
+  int report = cli_report_take_flag(&argc, argv);
   const char *vehicle_path = NULL, *load_case = NULL, *export_dir = NULL;
   cli_settings settings = {0};
   enum format format = FORMAT_TABLE;
@@ -463,6 +484,10 @@ int lhd_cmd_modes(int argc, char **argv) {
     fputs(usage_text, stderr);
     return LHD_EXIT_USAGE;
   }
+  if (report && !export_dir) {
+    cli_error("modes: --report needs --export DIR\nsee 'lhdopt modes --help'");
+    return LHD_EXIT_USAGE;
+  }
   lhd_diag message;
   char resolved[4096];
   lhd_vehicle veh;
@@ -498,10 +523,12 @@ int lhd_cmd_modes(int argc, char **argv) {
     return LHD_EXIT_FAILURE;
   }
   if (export_dir) status = export_model(export_dir, &veh, &model, speed);
+  if (!status && report) status = write_modes_json(export_dir, &veh, &model, &modes);
+  if (!status && report) status = cli_report_after("modes", export_dir);
   if (!status) {
     if (format == FORMAT_TABLE) print_table(&veh, &model, &modes);
     else if (format == FORMAT_CSV) status = print_csv(&model, &modes);
-    else status = print_json(&veh, &model, &modes);
+    else status = print_json(stdout, &veh, &model, &modes);
     /* main reports a stream error (LHD_EIO) on standard output */
     if (status && status != LHD_EIO) cli_error("modes: cannot write the output: %s",
                                                lhd_strerror(status));

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cli_report.h"
 #include "cli_util.h"
 #include "commands.h"
 #include "lhd_atomic_file.h"
@@ -19,7 +20,7 @@
 #include "lhd_vehicle_yaml.h"
 
 static const char usage_text[] =
-    "usage: lhdopt optimize STUDY.yaml [--out DIR] [--threads N] [--seed S]\n\n"
+    "usage: lhdopt optimize STUDY.yaml [--out DIR] [--threads N] [--seed S] [--report]\n\n"
     "Minimize the study's primary objective (e.g. the daily exposure A(8)) over its design\n"
     "variables under its constraints with NLopt, then trace the Pareto front against the\n"
     "second objective by an epsilon-constraint sweep (docs/optimization.md).\n\n"
@@ -28,7 +29,8 @@ static const char usage_text[] =
     "               best design applied)\n"
     "  --threads N  OpenMP threads across scenarios (results do not depend on N)\n"
     "  --seed S     seed of the start points and of NLopt's random numbers (default: the\n"
-    "               study's optimizer.seed)\n\n"
+    "               study's optimizer.seed)\n"
+    "  --report     also write DIR/report.html and DIR/figures/ (as lhdopt report DIR)\n\n"
     "Ctrl-C stops the search and writes what has been found so far.\n";
 
 static volatile sig_atomic_t interrupted = 0;
@@ -75,7 +77,8 @@ static void design_cells(lhd_table *t, const lhd_design_problem *p, const double
 }
 
 /* The per-axis A(8) columns a8_x/y/z_m_per_s2 (each unless an objective already has that
- * column) and a8_axis, after the existing columns. */
+ * column) and a8_axis, after the existing columns; with an operator population,
+ * governing_operator_kg (the operator with the highest primary objective). */
 static const char *const axis_names[3] = {"x", "y", "z"};
 
 static int axis_is_objective(const lhd_design_problem *p, int axis) {
@@ -89,6 +92,7 @@ static void axes_columns(lhd_table *t, const lhd_design_problem *p) {
       lhd_table_column(t, lhd_metric_info_of((enum lhd_metric_kind)(LHD_METRIC_A8_X + a))->column,
                        NULL);
   lhd_table_column(t, "a8_axis", NULL);
+  if (p->ensemble->operators.n) lhd_table_column(t, "governing_operator", "kg");
 }
 
 static void axes_cells(lhd_table *t, const lhd_design_problem *p, const lhd_design_eval *e) {
@@ -96,6 +100,8 @@ static void axes_cells(lhd_table *t, const lhd_design_problem *p, const lhd_desi
   for (int a = 0; a < 3; a++)
     if (!axis_is_objective(p, a)) lhd_table_number(t, ok ? e->a8_axis_m_s2[a] : NAN);
   lhd_table_text(t, ok ? axis_names[e->a8_axis] : "");
+  const lhd_operator_population *pop = &p->ensemble->operators;
+  if (pop->n) lhd_table_number(t, ok ? pop->operators[e->governing_operator].mass_kg : NAN);
 }
 
 /* Write a built table and free it. */
@@ -242,6 +248,32 @@ static void json_design(lhd_json *json, const lhd_design_problem *p,
   lhd_json_key(json, "a8_axis");
   if (e->status) lhd_json_null(json);
   else lhd_json_string(json, axis_names[e->a8_axis]);
+  const lhd_operator_population *pop = &p->ensemble->operators;
+  if (pop->n) {
+    lhd_json_key(json, "operators");
+    lhd_json_array_begin(json);
+    for (size_t j = 0; j < pop->n; j++) {
+      lhd_json_object_begin(json);
+      lhd_json_key(json, "mass_kg");
+      lhd_json_number(json, pop->operators[j].mass_kg);
+      lhd_json_key(json, "objectives");
+      lhd_json_object_begin(json);
+      for (size_t k = 0; k < p->n_objectives; k++) {
+        lhd_json_key(json, p->objectives[k].column);
+        lhd_json_number(json, e->status ? NAN : e->operator_f[j][k]);
+      }
+      lhd_json_object_end(json);
+      lhd_json_key(json, "a8_axis_m_per_s2");
+      lhd_json_object_begin(json);
+      for (int a = 0; a < 3; a++) {
+        lhd_json_key(json, axis_names[a]);
+        lhd_json_number(json, e->status ? NAN : e->operator_a8_axis_m_s2[j][a]);
+      }
+      lhd_json_object_end(json);
+      lhd_json_object_end(json);
+    }
+    lhd_json_array_end(json);
+  }
   lhd_json_key(json, "at_bound");
   lhd_json_object_begin(json);
   for (size_t i = 0; i < p->n_vars; i++) {
@@ -297,6 +329,26 @@ static int write_summary(FILE *out, const void *ctx) {
   return lhd_json_finish(&json);
 }
 
+/* Each operator of the population: the primary objective and the per-axis A(8), baseline and
+ * best (be NULL: none). */
+static void print_operators(const lhd_design_problem *p, const lhd_design_eval *base,
+                            const lhd_design_eval *be) {
+  const lhd_operator_population *pop = &p->ensemble->operators;
+  if (!pop->n) return;
+  printf("\noperators (%s): %s, and 1.4 A(8)x, 1.4 A(8)y, A(8)z in m/s^2, baseline -> best\n",
+         pop->objective == LHD_OPERATORS_WORST ? "the worst governs" : "weighted mean",
+         p->objectives[0].column);
+  for (size_t j = 0; j < pop->n; j++) {
+    printf("  %5.0f kg: %.4g", pop->operators[j].mass_kg, base->operator_f[j][0]);
+    if (be) printf(" -> %.4g", be->operator_f[j][0]);
+    for (int a = 0; a < 3; a++) {
+      printf("%s %.3f", a ? "," : "  ", base->operator_a8_axis_m_s2[j][a]);
+      if (be) printf(" -> %.3f", be->operator_a8_axis_m_s2[j][a]);
+    }
+    printf("%s\n", be && j == be->governing_operator ? "   (governs the best design)" : "");
+  }
+}
+
 /* The recommendation on stdout: baseline beside best, then the front's extent. */
 static void print_report(const results *res, const char *out_dir) {
   const lhd_design_problem *p = &res->opt->problem;
@@ -338,6 +390,7 @@ static void print_report(const results *res, const char *out_dir) {
            p->objectives[0].column, base->eval.f[0], be->f[0],
            100.0 * (be->f[0] / base->eval.f[0] - 1.0), axis_names[base->eval.a8_axis],
            axis_names[be->a8_axis]);
+  print_operators(p, &base->eval, be);
   for (size_t i = 0; have && i < p->n_vars; i++) {
     int side = lhd_design_at_bound(p, i, bx[i]);
     if (side)
@@ -385,6 +438,7 @@ static int write_best_vehicle(FILE *out, const void *ctx) {
 }
 
 int lhd_cmd_optimize(int argc, char **argv) {
+  int report = cli_report_take_flag(&argc, argv);
   cli_study_args args;
   int parsed = cli_parse_study_args("optimize", argc, argv, usage_text, 1, &args);
   if (parsed >= 0) return parsed;
@@ -454,6 +508,7 @@ int lhd_cmd_optimize(int argc, char **argv) {
   print_report(&res, out_dir);
   exit_code = run.best < run.n_front ? LHD_EXIT_OK : LHD_EXIT_FAILURE;
   if (exit_code) cli_error("optimize: no feasible design found (see %s/history.csv)", out_dir);
+  if (report && cli_report_after("optimize", out_dir)) exit_code = LHD_EXIT_FAILURE;
 done:
   lhd_optimize_run_result_free(&run);
   lhd_study_free(&st);

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cli_report.h"
 #include "cli_util.h"
 #include "commands.h"
 #include "lhd_atomic_file.h"
@@ -19,12 +20,15 @@
 static const char usage_text[] =
     "usage: lhdopt response STUDY.yaml [--out DIR] [--format table|json]\n"
     "                       [--method covariance|frequency] [--threads N]\n"
-    "                       [--set NAME=VALUE ...]\n\n"
+    "                       [--set NAME=VALUE ...] [--report]\n\n"
     "Stationary random response over the study's ensemble of scenarios (load case, ISO 8608\n"
     "road, speed, hours): ISO 2631-1 weighted seat r.m.s. per axis (x, y Wd; z Wk), the\n"
     "r.m.s. of every connection deflection and dynamic tyre load, and the daily exposure\n"
-    "A(8) with the EU 2002/44/EC and ISO 2631-1 Annex B verdicts.\n\n"
-    "  --out DIR      write DIR/scenarios.csv, DIR/psd.csv and DIR/summary.json\n"
+    "A(8) with the EU 2002/44/EC and ISO 2631-1 Annex B verdicts. When the vehicle's seat has\n"
+    "a base point (seat.base), also the seat's SEAT value on the machine per axis (ISO 10326-1:\n"
+    "weighted r.m.s. at the seat pad over that at its base).\n\n"
+    "  --out DIR      write DIR/scenarios.csv, DIR/psd.csv and DIR/summary.json (and\n"
+    "                 DIR/transmissibility.csv when the vehicle's seat has a base point)\n"
     "  --format F     what goes to stdout: table (default) or json (the summary)\n"
     "  --method M     covariance (exact, default) or frequency (frequency-domain check)\n"
     "  --threads N    OpenMP threads across scenarios (results do not depend on N)\n"
@@ -32,7 +36,8 @@ static const char usage_text[] =
     "  --bodies       also the acceleration at every body's CG and the seat pad (the seed's\n"
     "                 Table 6.2 layout: where vibration is amplified or isolated): weighted\n"
     "                 r.m.s. (x, y Wd; z Wk) and unweighted 0.4-100 Hz r.m.s., to stdout and\n"
-    "                 DIR/bodies.csv\n\n"
+    "                 DIR/bodies.csv\n"
+    "  --report       also write DIR/report.html and DIR/figures/ (as lhdopt report DIR)\n\n"
     "STUDY may name a bundled study (default.yaml). Scenarios that fail are reported on\n"
     "stderr and in the table's status column; the exposure is then not computed, nothing is\n"
     "written to DIR and the exit status is 1. DIR is replaced as a whole on success.\n";
@@ -57,6 +62,12 @@ static int write_scenarios_csv(FILE *out, const void *ctx) {
   lhd_table_columns(&t, head);
   for (size_t o = 0; o < r->n_outputs; o++) lhd_table_column(&t, r->outputs[o].column, NULL);
   lhd_table_column(&t, "status", NULL);
+  const lhd_response_run_result *run = ((const results *)ctx)->run;
+  const lhd_seat_transmission_ensemble *tr = run->has_transmission ? &run->transmission : NULL;
+  static const lhd_table_column_spec transmission_head[] = {
+      {"seat_x", NULL}, {"seat_y", NULL}, {"seat_z", NULL}, {"base_awx", "m_per_s2"},
+      {"base_awy", "m_per_s2"}, {"base_awz", "m_per_s2"}, {NULL, NULL}};
+  if (tr) lhd_table_columns(&t, transmission_head);
   for (size_t s = 0; s < r->n_scenarios; s++) {
     const lhd_scenario *sc = &st->ensemble.scenarios[s];
     int ok = r->status[s] == LHD_OK;
@@ -71,6 +82,12 @@ static int write_scenarios_csv(FILE *out, const void *ctx) {
     for (size_t o = 0; o < r->n_outputs; o++)
       lhd_table_number(&t, ok ? r->output_rms[s * r->n_outputs + o] : NAN);
     lhd_table_text(&t, ok ? "ok" : lhd_strerror_name(r->status[s]));
+    if (tr) {
+      const lhd_seat_transmission *x = &tr->scenarios[s];
+      int tr_ok = tr->status[s] == LHD_OK;
+      for (size_t a = 0; a < 3; a++) lhd_table_number(&t, tr_ok ? x->seat[a] : NAN);
+      for (size_t a = 0; a < 3; a++) lhd_table_number(&t, tr_ok ? x->aw_base_m_s2[a] : NAN);
+    }
   }
   int status = lhd_table_write_csv(&t, out);
   lhd_table_free(&t);
@@ -106,7 +123,71 @@ static int write_psd_csv(FILE *out, const void *ctx) {
   return status;
 }
 
+/* ---- transmissibility.csv: |T(f)| seat pad / seat base and both PSDs, per scenario and for
+ * the day (rows "ensemble") */
+static void transmissibility_rows(lhd_table *t, const char *name,
+                                  const lhd_seat_transmission *x, const double *freq_hz) {
+  for (size_t k = 0; k < x->n_freq; k++) {
+    lhd_table_row(t);
+    lhd_table_text(t, name);
+    lhd_table_number(t, freq_hz[k]);
+    for (size_t a = 0; a < 3; a++) lhd_table_number(t, x->transmissibility[3 * k + a]);
+    for (size_t a = 0; a < 3; a++) lhd_table_number(t, x->psd_seat[3 * k + a]);
+    for (size_t a = 0; a < 3; a++) lhd_table_number(t, x->psd_base[3 * k + a]);
+  }
+}
+
+static int write_transmissibility_csv(FILE *out, const void *ctx) {
+  const lhd_study *st = ((const results *)ctx)->study;
+  const lhd_seat_transmission_ensemble *tr = &((const results *)ctx)->run->transmission;
+  static const lhd_table_column_spec columns[] = {
+      {"scenario", NULL}, {"freq", "hz"}, {"transmissibility_x", NULL},
+      {"transmissibility_y", NULL}, {"transmissibility_z", NULL},
+      {"seat_ax_psd", "m2_per_s4_per_hz"}, {"seat_ay_psd", "m2_per_s4_per_hz"},
+      {"seat_az_psd", "m2_per_s4_per_hz"}, {"base_ax_psd", "m2_per_s4_per_hz"},
+      {"base_ay_psd", "m2_per_s4_per_hz"}, {"base_az_psd", "m2_per_s4_per_hz"}, {NULL, NULL}};
+  lhd_table t;
+  lhd_table_init(&t);
+  lhd_table_columns(&t, columns);
+  for (size_t s = 0; s < tr->n_scenarios; s++)
+    if (tr->status[s] == LHD_OK)
+      transmissibility_rows(&t, st->ensemble.scenarios[s].name, &tr->scenarios[s], tr->freq_hz);
+  if (tr->valid) transmissibility_rows(&t, "ensemble", &tr->day, tr->freq_hz);
+  int status = lhd_table_write_csv(&t, out);
+  lhd_table_free(&t);
+  return status;
+}
+
 /* ---- summary.json */
+static const double not_computed[3] = {NAN, NAN, NAN}; /* written as null */
+
+static void json_axes(lhd_json *json, const char *key, const double v[3]) {
+  static const char *const axes[3] = {"x", "y", "z"};
+  lhd_json_key(json, key);
+  lhd_json_object_begin(json);
+  for (size_t a = 0; a < 3; a++) lhd_json_member_number(json, axes[a], v[a]);
+  lhd_json_object_end(json);
+}
+
+static void json_transmission(lhd_json *json, const lhd_study *st,
+                              const lhd_seat_transmission_ensemble *tr) {
+  const lhd_vehicle *v = &st->vehicle;
+  lhd_json_key(json, "seat_transmission");
+  lhd_json_object_begin(json);
+  lhd_json_key(json, "base");
+  lhd_json_object_begin(json);
+  lhd_json_member_string(json, "body", v->bodies[v->seat_base_body].name);
+  lhd_json_key(json, "point_m");
+  lhd_json_array_begin(json);
+  for (size_t a = 0; a < 3; a++) lhd_json_number(json, v->seat_base_point_m[a]);
+  lhd_json_array_end(json);
+  lhd_json_object_end(json);
+  json_axes(json, "seat_value", tr->valid ? tr->day.seat : not_computed);
+  json_axes(json, "seat_aw_m_per_s2", tr->valid ? tr->day.aw_seat_m_s2 : not_computed);
+  json_axes(json, "base_aw_m_per_s2", tr->valid ? tr->day.aw_base_m_s2 : not_computed);
+  lhd_json_object_end(json);
+}
+
 static void json_verdicts(lhd_json *json, const lhd_ensemble_result *r) {
   lhd_wbv_eu_verdict eu;
   lhd_wbv_caution_verdict caution;
@@ -150,9 +231,11 @@ static void json_verdicts(lhd_json *json, const lhd_ensemble_result *r) {
   lhd_json_object_end(json);
 }
 
-static int write_summary_json(FILE *out, const lhd_study *st, const lhd_ensemble_result *r,
+static int write_summary_json(FILE *out, const lhd_study *st, const lhd_response_run_result *run,
                               const char *method) {
   static const char *const axes[3] = {"x", "y", "z"};
+  const lhd_ensemble_result *r = &run->ensemble;
+  const lhd_seat_transmission_ensemble *tr = run->has_transmission ? &run->transmission : NULL;
   lhd_json json;
   lhd_json_init(&json, out);
   lhd_json_object_begin(&json);
@@ -223,14 +306,35 @@ static int write_summary_json(FILE *out, const lhd_study *st, const lhd_ensemble
       lhd_json_number(&json, ok ? r->output_rms[s * r->n_outputs + o] : NAN);
     }
     lhd_json_object_end(&json);
+    if (tr) {
+      int tr_ok = tr->status[s] == LHD_OK;
+      json_axes(&json, "seat_value", tr_ok ? tr->scenarios[s].seat : not_computed);
+      json_axes(&json, "base_aw_m_per_s2", tr_ok ? tr->scenarios[s].aw_base_m_s2 : not_computed);
+    }
     lhd_json_object_end(&json);
   }
   lhd_json_array_end(&json);
+  if (tr) json_transmission(&json, st, tr);
   lhd_json_object_end(&json);
   return lhd_json_finish(&json);
 }
 
-static void print_table(const lhd_study *st, const lhd_ensemble_result *r) {
+/* The day's SEAT per axis in one line; "-" for an axis whose base does not move. */
+static void print_transmission(const lhd_study *st, const lhd_seat_transmission_ensemble *tr) {
+  const lhd_vehicle *v = &st->vehicle;
+  const double *p = v->seat_base_point_m;
+  printf("SEAT on the machine (seat pad over the base at [%g, %g, %g] on %s, ISO 10326-1, the "
+         "day):",
+         p[0], p[1], p[2], v->bodies[v->seat_base_body].name);
+  for (size_t a = 0; a < 3; a++) {
+    if (tr->day.seat_defined[a]) printf(" %c %.3f", "xyz"[a], tr->day.seat[a]);
+    else printf(" %c - (no base motion)", "xyz"[a]);
+  }
+  printf("\n");
+}
+
+static void print_table(const lhd_study *st, const lhd_response_run_result *run) {
+  const lhd_ensemble_result *r = &run->ensemble;
   printf("study %s, vehicle %s: %zu scenarios\n\n", st->name, st->vehicle.name, r->n_scenarios);
   printf("%-20s %-16s %-6s %7s %6s %9s %9s %9s %9s  %s\n", "scenario", "load_case", "road",
          "km/h", "hours", "awx", "awy", "awz", "av", "status");
@@ -267,6 +371,7 @@ static void print_table(const lhd_study *st, const lhd_ensemble_result *r) {
     printf("ISO 2631-1 Annex B health guidance caution zone (%.2f-%.2f m/s^2): %s\n",
            caution.bounds.a8_lower_m_s2, caution.bounds.a8_upper_m_s2,
            lhd_wbv_zone_name(caution.a8_zone));
+  if (run->has_transmission && run->transmission.valid) print_transmission(st, &run->transmission);
 }
 
 /* ---- bodies.csv: every body at its CG, then the seat pad */
@@ -320,7 +425,7 @@ static void print_bodies(const lhd_study *st, const lhd_response_run_result *r) 
 
 static int write_summary(FILE *out, const void *ctx) {
   const results *res = ctx;
-  return write_summary_json(out, res->study, &res->run->ensemble, res->method);
+  return write_summary_json(out, res->study, res->run, res->method);
 }
 
 static int write_outputs(const char *out_dir, const lhd_study *st,
@@ -337,7 +442,10 @@ static int write_outputs(const char *out_dir, const lhd_study *st,
       (status = cli_stage_file(od, "response", "psd.csv", write_psd_csv, &res)) ||
       (status = cli_stage_file(od, "response", "summary.json", write_summary, &res)) ||
       (r->points &&
-       (status = cli_stage_file(od, "response", "bodies.csv", write_bodies_csv, &res)))) {
+       (status = cli_stage_file(od, "response", "bodies.csv", write_bodies_csv, &res))) ||
+      (r->has_transmission &&
+       (status = cli_stage_file(od, "response", "transmissibility.csv",
+                                write_transmissibility_csv, &res)))) {
     lhd_output_dir_abort(od);
     return status;
   }
@@ -347,6 +455,7 @@ static int write_outputs(const char *out_dir, const lhd_study *st,
 }
 
 int lhd_cmd_response(int argc, char **argv) {
+  int report = cli_report_take_flag(&argc, argv);
   cli_settings settings = {0};
   const char *study_path = NULL, *out_dir = NULL, *method_name = "covariance";
   int json = 0, bodies = 0;
@@ -384,8 +493,9 @@ int lhd_cmd_response(int argc, char **argv) {
       return LHD_EXIT_USAGE;
     }
   }
-  if (!study_path) {
-    fputs(usage_text, stderr);
+  if (!study_path || (report && !out_dir)) {
+    if (report && study_path) cli_error("response: --report needs --out DIR");
+    else fputs(usage_text, stderr);
     return LHD_EXIT_USAGE;
   }
   lhd_diag message;
@@ -418,6 +528,10 @@ int lhd_cmd_response(int argc, char **argv) {
     if (r->status[s]) {
       scenario_failed = 1;
       cli_error("response: scenario %s: %s", st.ensemble.scenarios[s].name, r->reason[s].text);
+    } else if (res.has_transmission && res.transmission.status[s]) {
+      scenario_failed = 1;
+      cli_error("response: scenario %s: seat transmission: %s", st.ensemble.scenarios[s].name,
+                res.transmission.reason[s].text);
     }
   /* a failed run writes nothing: the folder only when every scenario was evaluated */
   if (out_dir) {
@@ -432,14 +546,15 @@ int lhd_cmd_response(int argc, char **argv) {
     }
   }
   if (!status) {
-    if (json) status = write_summary_json(stdout, &st, r, method_name);
+    if (json) status = write_summary_json(stdout, &st, &res, method_name);
     else {
-      print_table(&st, r);
+      print_table(&st, &res);
       if (bodies) print_bodies(&st, &res);
     }
   }
   int failed = status || scenario_failed;
   lhd_response_run_result_free(&res);
   lhd_study_free(&st);
-  return failed ? LHD_EXIT_FAILURE : LHD_EXIT_OK;
+  if (failed) return LHD_EXIT_FAILURE;
+  return report ? cli_report_after("response", out_dir) : LHD_EXIT_OK;
 }

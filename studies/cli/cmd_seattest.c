@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_report.h"
 #include "cli_util.h"
 #include "commands.h"
 #include "lhd_atomic_file.h"
@@ -18,7 +19,7 @@
 #include "lhd_table.h"
 
 static const char usage_text[] =
-    "usage: lhdopt seattest STUDY.yaml [--platform-psd CSV] [--out DIR]\n\n"
+    "usage: lhdopt seattest STUDY.yaml [--platform-psd CSV] [--out DIR] [--report]\n\n"
     "Test every seat of the study's retrofit catalogue (and the machine's current seat) as a\n"
     "seat laboratory would (ISO 7096, ISO 10326-1): the seat's vertical suspension alone on a\n"
     "rigid platform, with each test mass of retrofit.test_masses_kg (default 55 and 98 kg),\n"
@@ -29,7 +30,8 @@ static const char usage_text[] =
     "limits are from a source and which are reconstructed.\n\n"
     "  --platform-psd CSV  drive the platform with a measured PSD instead (columns\n"
     "                      freq_hz,psd_m2_per_s4_per_hz; no class limits then)\n"
-    "  --out DIR           output directory (default out/<study name>-seattest)\n";
+    "  --out DIR           output directory (default out/<study name>-seattest)\n"
+    "  --report            also write DIR/report.html and DIR/figures/ (as lhdopt report DIR)\n";
 
 static const char *input_name(const lhd_seattest_row *r) {
   if (r->damping_test) return "damping_test";
@@ -103,6 +105,7 @@ static void print_report(const lhd_study *st, const lhd_seattest_run_result *run
 }
 
 int lhd_cmd_seattest(int argc, char **argv) {
+  int report = cli_report_take_flag(&argc, argv);
   const char *study_path = NULL, *out_dir = NULL, *psd_path = NULL;
   for (int i = 1; i < argc; i++) {
     int missing = 0;
@@ -170,7 +173,7 @@ int lhd_cmd_seattest(int argc, char **argv) {
     goto done;
   }
   print_report(&st, &run, out_dir);
-  exit_code = LHD_EXIT_OK;
+  exit_code = report ? cli_report_after("seattest", out_dir) : LHD_EXIT_OK;
 done:
   free(freq);
   free(psd);

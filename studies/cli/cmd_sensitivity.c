@@ -5,6 +5,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "cli_report.h"
 #include "cli_util.h"
 #include "commands.h"
 #include "lhd_atomic_file.h"
@@ -16,7 +17,7 @@
 #include "lhd_table.h"
 
 static const char usage_text[] =
-    "usage: lhdopt sensitivity STUDY.yaml [--out DIR] [--threads N]\n\n"
+    "usage: lhdopt sensitivity STUDY.yaml [--out DIR] [--threads N] [--report]\n\n"
     "Sensitivity of the study's `sensitivity.output` (a8 by default) to its variables:\n"
     "one-at-a-time sweeps across each range with the others at the baseline (DIR/oat.csv),\n"
     "Morris elementary effects (mu*, sigma) and Sobol first-order and total indices\n"
@@ -25,7 +26,8 @@ static const char usage_text[] =
     "  --out DIR    output directory (default out/<study name>-sensitivity), replaced as a\n"
     "               whole when the run succeeds; DIR/journal.txt is kept and makes a killed\n"
     "               run resume without repeating a design\n"
-    "  --threads N  OpenMP threads across designs (results do not depend on N)\n";
+    "  --threads N  OpenMP threads across designs (results do not depend on N)\n"
+    "  --report     also write DIR/report.html and DIR/figures/ (as lhdopt report DIR)\n";
 
 typedef struct {
   const lhd_sensitivity_study *study;
@@ -112,6 +114,7 @@ static void show_progress(void *user, const char *message) {
 }
 
 int lhd_cmd_sensitivity(int argc, char **argv) {
+  int report = cli_report_take_flag(&argc, argv);
   cli_study_args args;
   int parsed = cli_parse_study_args("sensitivity", argc, argv, usage_text, 0, &args);
   if (parsed >= 0) return parsed;
@@ -206,7 +209,7 @@ int lhd_cmd_sensitivity(int argc, char **argv) {
   }
   printf("\n(ranked by %s; files in %s/)\n",
          key == 2 ? "the total Sobol index" : key == 1 ? "Morris mu*" : "the OAT range", out_dir);
-  exit_code = LHD_EXIT_OK;
+  exit_code = report ? cli_report_after("sensitivity", out_dir) : LHD_EXIT_OK;
 done:
   lhd_output_dir_abort(od);
   lhd_sensitivity_run_result_free(&res);

@@ -7,11 +7,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_report.h"
 #include "cli_util.h"
 #include "commands.h"
 #include "lhd_atomic_file.h"
 #include "lhd_csv.h"
 #include "lhd_error.h"
+#include "lhd_iso2631_5.h"
 #include "lhd_json.h"
 #include "lhd_model.h"
 #include "lhd_output_dir.h"
@@ -26,7 +28,8 @@
 
 static const char usage_text[] =
     "usage: lhdopt simulate STUDY.yaml --scenario NAME [--duration S] [--seed N] [--out DIR]\n"
-    "                       [--set NAME=VALUE ...]\n\n"
+    "                       [--set NAME=VALUE ...] [--report]\n"
+    "                       [--sex male|female] [--start-age Y] [--years N] [--days-per-year D]\n\n"
     "Time-domain simulation (SUNDIALS CVODE, BDF) of one scenario of the study: the vehicle in\n"
     "the scenario's load case driving over a synthesized ISO 8608 road (seeded; same track\n"
     "coherence and wheelbase delay as `lhdopt response`) at the scenario's speed (it sets the\n"
@@ -35,7 +38,10 @@ static const char usage_text[] =
     "seat friction as the study's `simulation:` section sets them (defaults without it:\n"
     "docs/simulation.md). The seat-pad acceleration is sampled at 500 Hz and evaluated like a\n"
     "measured log (ISO 2631-1: x, y Wd, z Wk; r.m.s., peak, crest factor, VDV, MTVV), with\n"
-    "end-stop impacts and the minimum tyre load.\n\n"
+    "end-stop impacts and the minimum tyre load; and by ISO 2631-5:2018 (multiple shocks): the\n"
+    "spinal acceleration dose Dz of the seat z acceleration, its daily dose Dzd over the\n"
+    "scenario's hours, the daily compressive stress Sd, R and the probability of lumbar injury\n"
+    "(Annex C) for the person below.\n\n"
     "  --scenario NAME  the scenario to run (required)\n"
     "  --duration S     simulated time, s (default: simulation.duration, else 60)\n"
     "  --set N=V        set the vehicle's named parameter N to V first (seat.kz=6000; repeatable)\n"
@@ -43,7 +49,12 @@ static const char usage_text[] =
     "                   simulation.seed, else 1)\n"
     "  --out DIR        write DIR/timeseries.csv (t_s, seat ax/ay/az_m_per_s2, end-stop travel\n"
     "                   and force, tyre loads) and DIR/metrics.json; DIR is replaced as a\n"
-    "                   whole on success and left as it was on a failure\n\n"
+    "                   whole on success and left as it was on a failure\n"
+    "  --report         also write DIR/report.html and DIR/figures/ (as lhdopt report DIR;\n"
+    "                   needs --out)\n"
+    "  --sex S, --start-age Y, --years N, --days-per-year D\n"
+    "                   ISO 2631-5 Annex C person: sex, age at the start of the exposure,\n"
+    "                   years of exposure, exposure days a year (default male, 20, 40, 240)\n\n"
     "STUDY may name a bundled study (default.yaml). Accelerations exclude gravity. Progress\n"
     "goes to stderr (live on a terminal, a line every 10 s otherwise). Exit 0 ok, 1 failure\n"
     "(bad input, integrator failure: its time and reason are reported, no files are left), 2\n"
@@ -58,6 +69,7 @@ typedef struct {
   int seed_given;
   uint64_t seed;
   cli_settings settings; /* --set NAME=VALUE */
+  lhd_iso2631_5_person person; /* ISO 2631-5 Annex C inputs */
 } options;
 
 static int usage(const char *fmt, const char *arg) {
@@ -70,10 +82,20 @@ static int usage(const char *fmt, const char *arg) {
 /* Returns -1 to go on, or an exit status. */
 static int parse_args(int argc, char **argv, options *o) {
   memset(o, 0, sizeof *o);
+  o->person = (lhd_iso2631_5_person)LHD_ISO2631_5_PERSON_DEFAULT;
+  static const char *const person_options[] = {"--sex", "--start-age", "--years",
+                                               "--days-per-year"};
   for (int i = 1; i < argc; i++) {
-    int missing = 0;
+    int missing = 0, person = -1;
     const char *value;
-    if (cli_is_help(argv[i])) {
+    for (int k = 0; k < 4 && person < 0 && !missing; k++)
+      if ((value = cli_option(argc, argv, &i, person_options[k], &missing))) person = k;
+    if (missing) return usage("option %s needs a value", argv[i]);
+    if (person >= 0) {
+      lhd_diag why;
+      if (lhd_iso2631_5_person_option(&o->person, person_options[person] + 2, value, &why))
+        return usage("%s", why.text);
+    } else if (cli_is_help(argv[i])) {
       fputs(usage_text, stdout);
       return LHD_EXIT_OK;
     } else if ((value = cli_option(argc, argv, &i, "--scenario", &missing))) {
@@ -186,6 +208,7 @@ static int write_metrics(const run *r, FILE *out) {
   lhd_json_member_string(&j, "vdv8_axis", axis_names[r->res.exposure.vdv_axis]);
   lhd_json_member_integer(&j, "end_stop_impacts", (long long)res->end_stop_impacts);
   lhd_json_member_number(&j, "min_tyre_load_N", res->min_tyre_load_N);
+  lhd_wbv_json_iso2631_5(&j, &r->res.dose_z, &r->res.iso2631_5);
   lhd_json_key(&j, "end_stops");
   lhd_json_array_begin(&j);
   for (size_t e = 0; e < su->config.n_end_stops; e++) {
@@ -313,6 +336,12 @@ static void print_summary(const run *r) {
          "VDV(8) %.3f m/s^1.75\n",
          sc->hours, r->res.exposure.a8_m_s2, axis_names[r->res.exposure.a8_axis],
          r->res.exposure.vdv_m_s175);
+  const lhd_iso2631_5_risk *iso = &r->res.iso2631_5;
+  printf("ISO 2631-5 (z): Dz %.4g m/s^2 over the run (%zu peaks), Dzd %.4g m/s^2 over %.3g h, "
+         "Sd %.3g MPa;\n  %s from %g for %u years at %g days: R %.3g, P(injury) %.3g\n",
+         r->res.dose_z.dz_m_s2, r->res.dose_z.peaks, iso->dzd_m_s2, sc->hours, iso->sd_mpa,
+         lhd_iso2631_5_sex_name(iso->person.sex), iso->person.start_age_years, iso->person.years,
+         iso->person.days_per_year, iso->r, iso->p_injury);
   printf("integrator: %ld steps, %ld right-hand sides, %ld Jacobians, %ld switches\n",
          res->steps, res->rhs_evals, res->jac_evals, res->events);
 }
@@ -335,7 +364,7 @@ static int prepare(const options *o, run *r) {
   }
   if (cli_settings_apply(&o->settings, "simulate", &r->study.vehicle)) return LHD_EXIT_FAILURE;
   lhd_simulate_run_options ro = {.duration_s = o->duration_s, .override_seed = o->seed_given,
-                                 .seed = o->seed, .study_path = path};
+                                 .seed = o->seed, .study_path = path, .person = o->person};
   if (lhd_simulate_run_find_scenario(&r->study, o->scenario, &ro.scenario, &message)) {
     cli_error("simulate: %s", message.text);
     return LHD_EXIT_FAILURE;
@@ -355,9 +384,14 @@ static int prepare(const options *o, run *r) {
 }
 
 int lhd_cmd_simulate(int argc, char **argv) {
+  int report = cli_report_take_flag(&argc, argv);
   options o;
   int st = parse_args(argc, argv, &o);
   if (st >= 0) return st;
+  if (report && !o.out_dir) {
+    cli_error("simulate: --report needs --out DIR\nsee 'lhdopt simulate --help'");
+    return LHD_EXIT_USAGE;
+  }
   run r;
   memset(&r, 0, sizeof r);
   if ((st = prepare(&o, &r)) != LHD_EXIT_OK) {
@@ -437,5 +471,5 @@ int lhd_cmd_simulate(int argc, char **argv) {
     cli_error("simulate: writing the output failed");
     return LHD_EXIT_FAILURE;
   }
-  return LHD_EXIT_OK;
+  return report ? cli_report_after("simulate", o.out_dir) : LHD_EXIT_OK;
 }

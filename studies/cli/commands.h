@@ -19,5 +19,7 @@ int lhd_cmd_doe(int argc, char **argv);
 int lhd_cmd_sensitivity(int argc, char **argv);
 int lhd_cmd_retrofit(int argc, char **argv);
 int lhd_cmd_seattest(int argc, char **argv);
+int lhd_cmd_calibrate(int argc, char **argv);
+int lhd_cmd_report(int argc, char **argv);
 
 #endif

@@ -23,6 +23,8 @@ static const command commands[] = {
     {"retrofit", lhd_cmd_retrofit, "best seat spring/damper (or catalogue seat) for a machine"},
     {"seattest", lhd_cmd_seattest, "laboratory seat test: SEAT on ISO 7096 inputs, damping test"},
     {"wbv", lhd_cmd_wbv, "ISO 2631-1 evaluation of a measured seat accelerometer log"},
+    {"calibrate", lhd_cmd_calibrate, "fit named parameters to measured logs and numbers"},
+    {"report", lhd_cmd_report, "an output folder as one HTML page with figures (PNG, SVG)"},
 };
 
 static void usage(FILE *out) {

@@ -349,6 +349,9 @@ load_cases:
 seat:
   body: seat
   point: {value: [-2.55, 0.55, 1.50], source: "seat pad, where ISO 2631-1 places the seat accelerometer (vehicle axes; see docs/validation-eger.md on the operator's facing direction)"}
+  base:
+    body: cab
+    point: {value: [-2.55, 0.55, 1.05], source: "cab floor (1.05 m) below the seat suspension (connection seat at 1.30 m); where ISO 10326-1 places the base accelerometer"}
 
 # Operating forces beside the road (docs/vehicle-format.md). Shapes are assumptions; the r.m.s.
 # intensities are calibrated on the seat vibration of Eger et al.'s seven LHDs with this model

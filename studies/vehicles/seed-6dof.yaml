@@ -100,3 +100,6 @@ load_cases:
 seat:
   body: seat
   point: [-2.1093878, 0, 1.9]
+  base:
+    body: cab
+    point: {value: [-2.1093878, 0, 1.6], source: "the seat suspension's attachment to the cab (connection seat); the cab moves in z only, so every point below the seat moves alike"}

@@ -180,3 +180,6 @@ load_cases:
 seat:
   body: seat
   point: {value: [-2.3, 0, 2.40], source: "seat pad"}
+  base:
+    body: cab
+    point: {value: [-2.3, 0, 1.90], source: "cab floor below the seat suspension (connection seat at 2.15 m, 0.25 m above the floor)"}

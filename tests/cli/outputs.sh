@@ -31,10 +31,10 @@ old_folder() {
 # ---- a rerun over an old folder replaces it entirely
 old_folder "$WORK/resp"
 expect_status 0 -- "$LHDOPT" response default.yaml --out "$WORK/resp"
-expect_files "$WORK/resp" psd.csv scenarios.csv summary.json
+expect_files "$WORK/resp" psd.csv scenarios.csv summary.json transmissibility.csv
 old_folder "$WORK/resp"
 expect_status 0 -- "$LHDOPT" response default.yaml --out "$WORK/resp/" --bodies
-expect_files "$WORK/resp" bodies.csv psd.csv scenarios.csv summary.json
+expect_files "$WORK/resp" bodies.csv psd.csv scenarios.csv summary.json transmissibility.csv
 
 old_folder "$WORK/export"
 expect_status 0 -- "$LHDOPT" modes quarter-car.yaml --export "$WORK/export"
@@ -47,7 +47,7 @@ expect_files "$WORK/sim" metrics.json timeseries.csv
 
 old_folder "$WORK/retrofit"
 expect_status 0 -- "$LHDOPT" retrofit retrofit-seat.yaml --out "$WORK/retrofit" --threads 2
-expect_files "$WORK/retrofit" best-vehicle.yaml retrofit.csv
+expect_files "$WORK/retrofit" best-vehicle.yaml retrofit-operators.csv retrofit.csv
 
 # doe and sensitivity keep their journal (live in DIR, carried over) and nothing else
 old_folder "$WORK/doe"

@@ -74,6 +74,86 @@ for p in pads:
         assert abs(a / b - 1) < 1e-10, (p["scenario"], ax, a, b)
 PY
 
+# The seat on the machine (the default vehicle's seat has a base on the cab floor): SEAT per axis
+# in scenarios.csv, |T(f)| and both PSDs in transmissibility.csv, the day in summary.json and
+# in one printed line
+expect_status 0 -- "$LHDOPT" response default.yaml
+expect_grep "$WORK/out" "SEAT on the machine (seat pad over the base at [-2.4, 0.55, 1.25] on cab"
+expect_grep "$WORK/out1/scenarios.csv" \
+  ",status,seat_x,seat_y,seat_z,base_awx_m_per_s2,base_awy_m_per_s2,base_awz_m_per_s2"
+expect_grep "$WORK/out1/transmissibility.csv" \
+  "scenario,freq_hz,transmissibility_x,transmissibility_y,transmissibility_z,seat_ax_psd_m2_per_s4"
+expect_same "$WORK/out2/transmissibility.csv" "$WORK/out1/transmissibility.csv"
+python3 - "$WORK/out1" <<'PY' && PASSES=$((PASSES + 1)) || { echo "FAIL: SEAT"; FAILS=$((FAILS + 1)); }
+import csv, json, math, sys
+d = sys.argv[1]
+rows = list(csv.DictReader(open(d + "/scenarios.csv")))
+tr = json.load(open(d + "/summary.json"))
+day = tr["seat_transmission"]
+assert day["base"] == {"body": "cab", "point_m": [-2.4, 0.55, 1.25]}, day["base"]
+T = {r["scenario"]: float(r["hours"]) for r in rows}
+for ax in "xyz":
+    # the seat pad's r.m.s. is the scenario's own awx/awy/awz: SEAT x base = aw
+    for r in rows:
+        seat, base, aw = (float(r[k]) for k in ("seat_" + ax, "base_aw%s_m_per_s2" % ax,
+                                                  "aw%s_m_per_s2" % ax))
+        assert abs(seat * base / aw - 1) < 1e-12, (r["scenario"], ax, seat * base, aw)
+    # the day: sqrt(sum T aw_seat^2) / sqrt(sum T aw_base^2)
+    num = sum(T[r["scenario"]] * float(r["aw%s_m_per_s2" % ax]) ** 2 for r in rows)
+    den = sum(T[r["scenario"]] * float(r["base_aw%s_m_per_s2" % ax]) ** 2 for r in rows)
+    assert abs(day["seat_value"][ax] / math.sqrt(num / den) - 1) < 1e-12, ax
+for s, r in zip(tr["scenarios"], rows):
+    assert s["seat_value"] == {ax: float(r["seat_" + ax]) for ax in "xyz"}, s["scenario"]
+# |T| is sqrt(G_seat / G_base); the ensemble rows are the hours-weighted PSDs' ratio; the seat
+# pad's PSD is that of psd.csv
+t = list(csv.DictReader(open(d + "/transmissibility.csv")))
+psd = {(r["scenario"], r["freq_hz"]): r for r in csv.DictReader(open(d + "/psd.csv"))}
+names = [r["scenario"] for r in rows]
+assert sorted(set(r["scenario"] for r in t)) == sorted(names + ["ensemble"])
+by = {}
+for r in t:
+    by.setdefault(r["freq_hz"], {})[r["scenario"]] = r
+assert len(by) == 151
+for f, at in by.items():
+    for ax in "xyz":
+        for n in names:
+            r = at[n]
+            g_seat = float(r["seat_a%s_psd_m2_per_s4_per_hz" % ax])
+            g_base = float(r["base_a%s_psd_m2_per_s4_per_hz" % ax])
+            assert abs(float(r["transmissibility_" + ax]) / math.sqrt(g_seat / g_base) - 1) < 1e-12
+            assert g_seat == float(psd[(n, f)]["a%s_psd_m2_per_s4_per_hz" % ax])
+        gs = sum(T[n] * float(at[n]["seat_a%s_psd_m2_per_s4_per_hz" % ax]) for n in names)
+        gb = sum(T[n] * float(at[n]["base_a%s_psd_m2_per_s4_per_hz" % ax]) for n in names)
+        assert abs(float(at["ensemble"]["transmissibility_" + ax]) / math.sqrt(gs / gb) - 1) < 1e-12
+PY
+# Without a base the outputs are those of a vehicle without the feature: the columns up to
+# status the same, no transmissibility.csv, no seat_transmission key, no SEAT line
+mkdir -p "$WORK/nobase"
+python3 - "$SRC/studies/vehicles/r1700g.yaml" "$WORK/nobase/r1700g.yaml" <<'PY'
+import sys
+s = open(sys.argv[1]).read()
+a = s.index("  base:\n")
+b = s.index("  operator_mass_kg:", a)
+open(sys.argv[2], "w").write(s[:a] + s[b:])
+PY
+sed 's|vehicle: vehicles/r1700g.yaml|vehicle: r1700g.yaml|' "$SRC/studies/default.yaml" \
+  > "$WORK/nobase/default.yaml"
+expect_status 0 -- "$LHDOPT" response "$WORK/nobase/default.yaml" --out "$WORK/nobase/out"
+expect_no_file "$WORK/nobase/out/transmissibility.csv"
+awk -F, -v OFS=, '{ NF -= 6; print }' "$WORK/out1/scenarios.csv" > "$WORK/nobase/cut.csv"
+expect_same "$WORK/nobase/out/scenarios.csv" "$WORK/nobase/cut.csv"
+expect_same "$WORK/nobase/out/psd.csv" "$WORK/out1/psd.csv"
+if grep -q "seat_transmission\|seat_value\|SEAT" "$WORK/nobase/out/summary.json" "$WORK/out"; then
+  echo "FAIL: seat transmission without a base"; FAILS=$((FAILS + 1))
+else PASSES=$((PASSES + 1)); fi
+# A base on a body the vehicle does not have: file:line:col and key, nothing written
+sed 's/^    body: cab$/    body: cabin/' "$SRC/studies/vehicles/r1700g.yaml" \
+  > "$WORK/nobase/r1700g.yaml"
+expect_status 1 -- "$LHDOPT" response "$WORK/nobase/default.yaml" --out "$WORK/nobase/bad"
+expect_grep "$WORK/err" \
+  "r1700g.yaml:161:11: error: seat base on unknown body 'cabin' (key seat.base.body)"
+expect_no_file "$WORK/nobase/bad"
+
 # Errors name file:line:col and key; nothing is written
 mkdir -p "$WORK/bad"
 cp "$SRC/studies/vehicles/r1700g.yaml" "$WORK/bad/r1700g.yaml"

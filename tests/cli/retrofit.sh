@@ -5,6 +5,7 @@ expect_status 0 -- "$LHDOPT" retrofit --help
 expect_grep "$WORK/out" "usage: lhdopt retrofit STUDY.yaml"
 # the bundled example, on two of its scenarios to keep the test short
 cp -r "$SRC/studies/vehicles" "$WORK/vehicles"
+cp -r "$SRC/studies/seats" "$WORK/seats" # the catalogue's measured transmissibility curves
 python3 - "$SRC/studies/retrofit-seat.yaml" "$WORK/study.yaml" <<'PY'
 import sys
 lines = open(sys.argv[1]).read().splitlines()
@@ -27,6 +28,10 @@ assert float(best["sigma"]) == 3
 assert float(best["travel_m"]) <= float(best["travel_limit_m"]) * (1 + 1e-6)
 assert abs(float(best["travel_limit_m"]) - 0.5 * float(best["stroke_m"])) < 1e-12
 assert float(best["a8_m_per_s2"]) < float(base["a8_m_per_s2"])
+# the seat given by its transmissibility curve is evaluated like the others
+curve = [r for r in rows if r["option"] == "air, vendor curve"]
+assert len(curve) == 1 and curve[0]["status"] == "ok", curve
+assert float(curve[0]["seat_kz_N_per_m"]) > 0, curve
 # hours to the EU action value at the same vibration: T (0.5 / A(8))^2, T = 4.5 h of exposure
 for r in rows:
     h = 4.5 * (0.5 / float(r["a8_m_per_s2"])) ** 2
@@ -55,4 +60,11 @@ sed 's/seat: seat/seat: chair/' "$WORK/study.yaml" > "$WORK/bad.yaml"
 expect_status 1 -- "$LHDOPT" retrofit "$WORK/bad.yaml" --out "$WORK/bad"
 expect_grep "$WORK/err" "vehicle r1700g has no seat suspension 'chair' (key retrofit.seat)"
 expect_no_file "$WORK/bad"
+# a bad curve: its own file:line:col, exit 1, nothing written
+sed '3s/,.*/,x/' "$WORK/seats/air-seat.csv" > "$WORK/seats/bad.csv"
+sed 's|seats/air-seat.csv|seats/bad.csv|' "$WORK/study.yaml" > "$WORK/badcurve.yaml"
+expect_status 1 -- "$LHDOPT" retrofit "$WORK/badcurve.yaml" --out "$WORK/badcurve"
+expect_grep "$WORK/err" "$WORK/seats/bad.csv:3:"
+expect_grep "$WORK/err" "error: not a finite number"
+expect_no_file "$WORK/badcurve"
 finish

@@ -38,7 +38,7 @@ assert m["samples"] == 2000 and m["duration_s"] == 4 and m["seed"] == 1
 assert m["tyres"]["min_load_N"] > 0 and m["min_tyre_load_N"] == m["tyres"]["min_load_N"]
 assert m["end_stops"][0]["connection"] == "seat" and m["end_stops"][0]["compression_m"] == 0.05
 PY
-expect_status 0 -- "$LHDOPT" wbv "$WORK/o1/wbv_input.csv" --format json
+expect_status 0 -- "$LHDOPT" wbv "$WORK/o1/wbv_input.csv" --hours 2.5 --format json
 python3 - "$WORK/o1/metrics.json" "$WORK/out" <<'PY' && PASSES=$((PASSES + 1)) || { echo "FAIL: metrics differ from lhdopt wbv"; FAILS=$((FAILS + 1)); }
 import json, sys
 sim = json.load(open(sys.argv[1]))["axes"]
@@ -49,6 +49,30 @@ for a in "xyz":
         x, y = sim[a][k], wbv[a][k]
         assert x == y or abs(x - y) <= 1e-9 * abs(y), (a, k, x, y)
 PY
+
+# ISO 2631-5 of the seat z acceleration: Dzd = Dz (T_d / T_m)^(1/6) over the scenario's 2.5 h,
+# Annex C by hand for the default person (male, 20, 40 years, 240 days); the dose agrees with
+# lhdopt wbv on the written time series (which conditions the log with its 0.01 Hz high-pass,
+# so only closely); the summary prints it
+python3 - "$WORK/o1/metrics.json" "$WORK/out" <<'PY' && PASSES=$((PASSES + 1)) || { echo "FAIL: simulate ISO 2631-5"; FAILS=$((FAILS + 1)); }
+import json, math, sys
+m = json.load(open(sys.argv[1]))["iso2631_5"]
+w = json.load(open(sys.argv[2]))["iso2631_5"]
+assert m["peaks"] > 0 and m["measured_s"] == 4
+assert abs(m["dzd_m_per_s2"] / (m["dz_m_per_s2"] * (2.5 * 3600 / 4) ** (1 / 6)) - 1) < 1e-12
+sd = 0.029 * m["dzd_m_per_s2"]
+r = sum((sd * 240 ** (1 / 6) / (6.75 - 0.052 * (20 + i) - 0.029 * 9.81)) ** 6 for i in range(40)) ** (1 / 6)
+assert abs(m["sd_mpa"] / sd - 1) < 1e-12 and abs(m["r"] / r - 1) < 1e-12
+assert abs(m["p_injury"] - (1 - math.exp(-(r / 1.613) ** 2.799))) < 1e-12
+assert abs(w["dz_m_per_s2"] / m["dz_m_per_s2"] - 1) < 0.05, (w["dz_m_per_s2"], m["dz_m_per_s2"])
+PY
+expect_status 0 -- "$LHDOPT" simulate default.yaml --scenario haul_loaded --duration 4 --sex female --years 10
+expect_grep "$WORK/out" "ISO 2631-5 (z): Dz "
+expect_grep "$WORK/out" "female from 20 for 10 years at 240 days"
+expect_status 2 -- "$LHDOPT" simulate default.yaml --scenario haul_loaded --days-per-year 0
+expect_grep "$WORK/err" "--days-per-year wants a number of days, 1 to 366, not '0'"
+expect_status 2 -- "$LHDOPT" simulate default.yaml --scenario haul_loaded --sex
+expect_grep "$WORK/err" "option --sex needs a value"
 
 # deterministic for a seed; another seed gives another road
 expect_status 0 -- "$LHDOPT" simulate default.yaml --scenario haul_loaded --duration 4 --out "$WORK/o2"
@@ -87,7 +111,7 @@ PY
 
 # lhdopt wbv reads timeseries.csv (its unit-suffixed column names) and gets the metrics that
 # simulate wrote: the same weighting and metrics code on the same samples
-expect_status 0 -- "$LHDOPT" wbv "$WORK/o1/timeseries.csv" --format json
+expect_status 0 -- "$LHDOPT" wbv "$WORK/o1/timeseries.csv" --hours 2.5 --format json
 python3 - "$WORK/out" "$WORK/o1/metrics.json" <<'PY' && PASSES=$((PASSES + 1)) || { echo "FAIL: wbv of timeseries"; FAILS=$((FAILS + 1)); }
 import json, sys
 w, m = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))

@@ -40,8 +40,8 @@ expect_full "$LHDOPT" response default.yaml --threads 2 --format json
 expect_full "$LHDOPT" wbv --help
 printf 'ax,ay,az\n' > "$WORK/log.csv"
 awk 'BEGIN { for (i = 0; i < 1000; i++) printf "%.6f,0.1,%.6f\n", sin(i / 10), 9.81 + cos(i / 7) }' >> "$WORK/log.csv"
-expect_full "$LHDOPT" wbv "$WORK/log.csv" --rate 500
-expect_full "$LHDOPT" wbv "$WORK/log.csv" --rate 500 --format json
+expect_full "$LHDOPT" wbv "$WORK/log.csv" --rate 500 --hours 8
+expect_full "$LHDOPT" wbv "$WORK/log.csv" --rate 500 --hours 8 --format json
 
 # a failed command keeps its status and message; stdout is still checked
 "$LHDOPT" modes "$WORK/missing.yaml" >/dev/full 2>"$WORK/err"

@@ -1,8 +1,9 @@
 /* fuzz_accel_csv.c - libFuzzer harness of the accelerometer CSV reader (lhd_accel_csv_open and
  * lhd_accel_csv_read to the end): each input is read twice, with the rate from its `t` column
  * in blocks of 1-61 samples (the size chosen by the input's length, so that rows straddle block
- * ends) and with a given rate of 500 Hz (at least 250 Hz) in blocks of 4096. Any bytes must
- * give samples or a located error, without a crash, a leak, undefined behaviour or a hang. */
+ * ends) and with a given rate of 500 Hz (at least 250 Hz) in blocks of 4096; then both again
+ * with missing samples interpolated (in g) and split. Any bytes must give samples or a located
+ * error, without a crash, a leak, undefined behaviour or a hang. */
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -16,11 +17,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 #define BLOCK_MAX 4096
 
-static void read_all(const char *path, const lhd_accel_csv_options *options, size_t block) {
+static void read_all(const char *path, const lhd_accel_csv_options *options,
+                     const lhd_accel_csv_reading *reading, size_t block) {
   static double ax[BLOCK_MAX], ay[BLOCK_MAX], az[BLOCK_MAX];
   lhd_accel_csv *reader = NULL;
   lhd_diag diag = {0};
-  int status = lhd_accel_csv_open(path, options, &reader, &diag);
+  int status = lhd_accel_csv_open_with(path, options, reading, &reader, &diag);
   fuzz_check_diag("lhd_accel_csv_open", path, status, diag.text);
   if (status == LHD_OK) {
     /* the rate the caller designs its filters for: finite, positive, not below the minimum */
@@ -51,7 +53,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   const char *path = fuzz_write_input("accel.csv", data, size);
   const lhd_accel_csv_options from_t = {.rate_hz = 0, .min_rate_hz = 0};
   const lhd_accel_csv_options given = {.rate_hz = 500, .min_rate_hz = 250};
-  read_all(path, &from_t, 1 + size % 61);
-  read_all(path, &given, BLOCK_MAX);
+  const lhd_accel_csv_reading interpolate = {LHD_ACCEL_UNIT_G, LHD_ACCEL_GAPS_INTERPOLATE};
+  const lhd_accel_csv_reading split = {LHD_ACCEL_UNIT_AUTO, LHD_ACCEL_GAPS_SPLIT};
+  read_all(path, &from_t, NULL, 1 + size % 61);
+  read_all(path, &given, NULL, BLOCK_MAX);
+  read_all(path, &from_t, &interpolate, 1 + size % 61);
+  read_all(path, &given, &split, BLOCK_MAX);
   return 0;
 }

@@ -152,12 +152,12 @@ connections:
     a: seat
     b: cab
     point: [-2.4, 0.55, 1.5]
-    kx: {value: 199999.9999999988, source: "optimize: best design of study r1700g-short"}
+    kx: {value: 199944.33814210375, source: "optimize: best design of study r1700g-short"}
     ky: 76430
-    kz: {value: 10056.087981560102, source: "optimize: best design of study r1700g-short"}
-    cx: {value: 7999.9999999999545, source: "optimize: best design of study r1700g-short"}
+    kz: {value: 9947.981206957627, source: "optimize: best design of study r1700g-short"}
+    cx: {value: 8000.000000000004, source: "optimize: best design of study r1700g-short"}
     cy: 1217
-    cz: {value: 1000.5221401066599, source: "optimize: best design of study r1700g-short"}
+    cz: {value: 1386.4207230876125, source: "optimize: best design of study r1700g-short"}
     stroke: {value: 0.1, source: "assumed 100 mm suspension stroke (typical mechanical suspension seat)"}
 load_cases:
   - name: empty
@@ -191,6 +191,10 @@ seat:
   body: seat
   point: {value: [-2.4, 0.55, 1.75], source: "seat pad, where ISO 2631-1 places the seat accelerometer"}
   yaw_deg: 0
+  base:
+    body: cab
+    point: {value: [-2.4, 0.55, 1.25], source: "cab floor below the seat suspension (connection seat at 1.5 m), at the height of the cab mounts under the floor; where ISO 10326-1 places the base accelerometer"}
+  operator_mass_kg: {value: 98, source: "assumed: the seed's 121 kg seat mass read as a 98 kg operator (the heavy test mass of ISO 7096) on 23 kg of suspended seat"}
 operating_forces:
   - name: traction
     body: frame
@@ -213,4 +217,4 @@ operating_forces:
     rms: {value: 0, source: "off: the wheel forces above were calibrated on means over whole load-haul-dump cycles, digging included, so a bucket force would count the digging twice; give it (about 5-10 % of the 170 kN breakout force is a plausible fluctuation) with a digging-phase measurement and switch it on in draw-point scenarios only (scenario operating_forces: {bucket: 1}, others 0)"}
     centre_hz: {value: 2, source: "assumed: crowd/dig force fluctuation, 0.7-6 Hz"}
     damping_ratio: {value: 0.7, source: "assumed broad band"}
-source: "lhdopt optimize, study r1700g-short, best design for a8_m_per_s2: seat.kz = 10056.1, seat.cz = 1000.52, seat.kx = 200000, seat.cx = 8000; masses reference/r1700g.csv (Cat brochure via the seed, Tables 7.1-7.4); others as noted"
+source: "lhdopt optimize, study r1700g-short, best design for a8_m_per_s2: seat.kz = 9947.98, seat.cz = 1386.42, seat.kx = 199944, seat.cx = 8000; masses reference/r1700g.csv (Cat brochure via the seed, Tables 7.1-7.4); others as noted"

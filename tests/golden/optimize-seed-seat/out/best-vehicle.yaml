@@ -90,4 +90,7 @@ seat:
   body: seat
   point: [-2.1093878, 0, 1.9]
   yaw_deg: 0
+  base:
+    body: cab
+    point: {value: [-2.1093878, 0, 1.6], source: "the seat suspension's attachment to the cab (connection seat); the cab moves in z only, so every point below the seat moves alike"}
 source: "lhdopt optimize, study seed-seat, best design for a8_m_per_s2: seat.kz = 2000, seat.cz = 544.79; seed dissertation Eq. 3.9-3.11 and section 7.3; masses from reference/r1700g.csv; connections[1].k: (2 pi 1 Hz)^2 x front sprung mass 13468 kg = 16940 - 3472 (seed Eq. 7.5); connections[1].c: 2 x 0.4 x sqrt(K2 x 13468 kg) (seed Eq. 7.3); connections[2].k: (2 pi 1 Hz)^2 x rear sprung mass 18088 kg = 21560 - 3472 (seed Eq. 7.5); connections[2].c: 2 x 0.4 x sqrt(K3 x 18088 kg) (seed Eq. 7.3); connections[3].k: assumed 1.5 MN/m per 26.5R25 OTR tyre (large OTR tyres are roughly 1-2.5 MN/m each; the seed gives none), 2 tyres; connections[3].c: assumed tyre damping ratio 0.05 on the wheel mass: 2 x 0.05 x sqrt(K4 x 3472 kg); connections[4].k: as front_tyres; connections[4].c: as front_tyres; connections[5].k: (2 pi 1 Hz)^2 x 700 kg (seed Eq. 7.5); connections[5].c: 2 x 0.4 x sqrt(K6 x 700 kg) (seed Eq. 7.3)"

@@ -191,6 +191,10 @@ seat:
   body: seat
   point: {value: [-2.4, 0.55, 1.75], source: "seat pad, where ISO 2631-1 places the seat accelerometer"}
   yaw_deg: 0
+  base:
+    body: cab
+    point: {value: [-2.4, 0.55, 1.25], source: "cab floor below the seat suspension (connection seat at 1.5 m), at the height of the cab mounts under the floor; where ISO 10326-1 places the base accelerometer"}
+  operator_mass_kg: {value: 98, source: "assumed: the seed's 121 kg seat mass read as a 98 kg operator (the heavy test mass of ISO 7096) on 23 kg of suspended seat"}
 operating_forces:
   - name: traction
     body: frame
