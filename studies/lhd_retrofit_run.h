@@ -66,6 +66,10 @@ typedef struct {
   double kx_N_per_m, cx_N_s_per_m; /* fore-aft isolator, N/m, N s/m (0: the seat has none) */
   double ky_N_per_m, cy_N_s_per_m; /* lateral isolator, N/m, N s/m (0: the seat has none) */
   double stroke_m;               /* free travel, m */
+  double fit_rms_error;          /* a seat fitted to a measured transmissibility curve: the
+                                    fit's r.m.s. and largest relative error of |T|, 1 (0: the
+                                    seat was not fitted) */
+  double fit_max_error;
   int status;                    /* 0, or why the option could not be evaluated */
   char reason[LHD_DIAG_TEXT_MAX];/* what failed (scenario, constraint, no stroke); "" if ok */
   double travel_limit_m;         /* fraction_of_stroke x stroke, m */

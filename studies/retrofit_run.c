@@ -345,6 +345,8 @@ int lhd_retrofit_run(const lhd_study *study, const lhd_retrofit_study *rs,
     snprintf(o->name, sizeof o->name, "%s", seat->name);
     o->air = seat->type == LHD_SEAT_AIR;
     o->lockable = seat->lockable;
+    o->fit_rms_error = seat->fit_rms_error;
+    o->fit_max_error = seat->fit_max_error;
     o->kz_N_per_m = seat_stiffness(seat, suspended_kg);
     o->cz_N_s_per_m = seat->cz_N_s_per_m;
     o->kx_N_per_m = seat->kx_N_per_m > 0 ? seat->kx_N_per_m : base->kx_N_per_m;

@@ -16,6 +16,7 @@
 #include "lhd_optimization_file.h"
 #include "lhd_output_dir.h"
 #include "lhd_retrofit_run.h"
+#include "lhd_seat_fit.h"
 #include "lhd_table.h"
 #include "lhd_vehicle_yaml.h"
 
@@ -59,7 +60,8 @@ static int write_csv(FILE *out, const void *ctx) {
       {"status", NULL}, {"seat_ky", "N_per_m"}, {"seat_cy", "N_s_per_m"}, {"a8_x", "m_per_s2"},
       {"a8_y", "m_per_s2"}, {"a8_z", "m_per_s2"}, {"a8_axis", NULL}, {"reason", NULL},
       {"seat_type", NULL}, {"governing_operator", "kg"}, {"seat_x", NULL}, {"seat_y", NULL},
-      {"seat_z", NULL}, {NULL, NULL}};
+      {"seat_z", NULL}, {"fit_rms_error", "percent"}, {"fit_max_error", "percent"},
+      {NULL, NULL}};
   lhd_table t;
   lhd_table_init(&t);
   lhd_table_columns(&t, columns);
@@ -95,6 +97,8 @@ static int write_csv(FILE *out, const void *ctx) {
     lhd_table_text(&t, o->air ? "air" : "mechanical");
     lhd_table_number(&t, ok && o->n_operators ? o->operators[o->governing_operator].mass_kg : na);
     for (int a = 0; a < 3; a++) lhd_table_number(&t, ok ? o->seat_value[a] : na);
+    lhd_table_number(&t, o->fit_rms_error > 0 ? 100.0 * o->fit_rms_error : na);
+    lhd_table_number(&t, o->fit_rms_error > 0 ? 100.0 * o->fit_max_error : na);
   }
   int status = lhd_table_write_csv(&t, out);
   lhd_table_free(&t);
@@ -224,6 +228,16 @@ static void print_report(const lhd_study *st, const lhd_retrofit_study *rs,
         o->outcome.vdv8_m_s175, o->outcome.travel_m, o->outcome.feasible ? "yes" : "no");
   }
   printf("(A8x, A8y, A8z: 1.4 A(8)x, 1.4 A(8)y, A(8)z; the highest, on `axis`, is the EU A(8))\n");
+  for (size_t i = 0; i < run->n_options; i++) {
+    const lhd_retrofit_option *o = &run->options[i];
+    if (o->fit_rms_error > 0)
+      printf("(%s: rates fitted to its transmissibility curve, r.m.s. error %.1f %%, largest "
+             "%.1f %%%s)\n",
+             o->name, 100.0 * o->fit_rms_error, 100.0 * o->fit_max_error,
+             o->fit_rms_error > LHD_SEAT_FIT_RMS_LARGE
+                 ? ": a poor fit, the one-mass seat does not describe this curve"
+                 : "");
+  }
   printf(
       "\nbefore: A(8) %.3f m/s^2 (set by %s), EU action value %.2f reached after %.1f h, "
       "limit %.2f after %.1f h\n",
