@@ -593,6 +593,10 @@ typedef struct {
   double df[2][LHD_OPT_MAX_VARIABLES];             /* d f_k / d x_q, the metric's unit per
                                                       the variable's */
   double dg[LHD_OPT_MAX_CONSTRAINTS][LHD_OPT_MAX_VARIABLES]; /* d g_j / d x_q */
+  double da8[3][LHD_OPT_MAX_VARIABLES];            /* d A(8)_a / d x_q per axis, m/s^2 per
+                                                      the variable's unit (health factors in) */
+  double dc[2 * LHD_DESIGN_COMPONENTS_MAX][LHD_OPT_MAX_VARIABLES]; /* the objectives'
+                                                      components (lhd_design_components) */
   int valid;                                       /* every derivative was had */
 } vehicle_tangent;
 
@@ -815,6 +819,9 @@ static int evaluate_vehicle(const lhd_design_problem *p, const lhd_vehicle *vp,
     for (size_t q = 0; t && t->valid && !status && q < t->n; q++)
       t->df[k][q] = metric_derivative(&v, &r, ens, &p->objectives[k], q);
   }
+  for (size_t a = 0; a < 3 && !status; a++)
+    for (size_t q = 0; t && t->valid && q < t->n; q++)
+      t->da8[a][q] = a8_axis_derivative(&r, ens, a, q);
   load_cases lc;
   int lc_status = load_cases_init(&lc, &v);
   if (!status && lc_status) status = lc_status;
@@ -878,6 +885,49 @@ static int evaluate_vehicle(const lhd_design_problem *p, const lhd_vehicle *vp,
   if (r_out && !status) *r_out = r;
   else lhd_ensemble_result_free(&r);
   return status;
+}
+
+/* How objective k is a maximum of smooth parts: over n_ops operators (1 without a population)
+ * and, for the EU A(8), over the three axes within each (`axes`). Returns the number of parts,
+ * 0 when the objective is not such a maximum (a weighted mean over operators, one part). */
+static size_t component_layout(const lhd_design_problem *p, int k, size_t *n_ops, int *axes) {
+  const lhd_operator_population *pop = &p->ensemble->operators;
+  *n_ops = pop->n ? pop->n : 1;
+  *axes = p->objectives[k].kind == LHD_METRIC_A8;
+  if (pop->n && pop->objective != LHD_OPERATORS_WORST) return 0;
+  size_t count = *n_ops * (*axes ? 3 : 1);
+  return count > 1 ? count : 0;
+}
+
+size_t lhd_design_components(const lhd_design_problem *p, const lhd_design_eval *e, int k,
+                             double *c) {
+  if (!p || !p->ensemble || (k != 0 && k != 1)) return 0;
+  size_t n_ops;
+  int axes;
+  size_t count = component_layout(p, k, &n_ops, &axes), per = axes ? 3 : 1;
+  int pop = p->ensemble->operators.n > 0;
+  for (size_t j = 0; e && c && count && j < n_ops; j++)
+    for (size_t a = 0; a < per; a++)
+      c[j * per + a] = !axes ? e->operator_f[j][k]
+                       : pop ? e->operator_a8_axis_m_s2[j][a]
+                             : e->a8_axis_m_s2[a];
+  return count;
+}
+
+/* Operator j's derivatives of the objectives' components (tj) into their rows of t->dc: the
+ * components of f[0], then those of f[1], in lhd_design_components' order. */
+static void component_tangent(const lhd_design_problem *p, size_t j, const vehicle_tangent *tj,
+                              vehicle_tangent *t) {
+  size_t row = 0;
+  for (int k = 0; k < 2; k++) {
+    size_t n_ops;
+    int axes;
+    size_t count = component_layout(p, k, &n_ops, &axes), per = axes ? 3 : 1;
+    for (size_t a = 0; count && a < per; a++)
+      for (size_t q = 0; q < tj->n; q++)
+        t->dc[row + j * per + a][q] = axes ? tj->da8[a][q] : tj->df[k][q];
+    row += count;
+  }
 }
 
 /* Fold operator j's evaluation e into the population's (out): each objective the worst over
@@ -1024,7 +1074,10 @@ static int design_evaluate(const lhd_design_problem *p, const double *x, lhd_des
     memset(&e, 0, sizeof e);
     int with_t = t && !seated_build(p, pd, 0.0, seated_t, tj, NULL);
     status = evaluate_vehicle(p, &v, &ens, out, ensemble_out, with_t ? tj : NULL, diag);
-    if (!status && with_t) combine_tangent(p, 0, out, &e, tj, t);
+    if (!status && with_t) {
+      combine_tangent(p, 0, out, &e, tj, t);
+      component_tangent(p, 0, tj, t);
+    }
     if (t) t->valid = with_t && tj->valid;
     if (t) seated_free(seated_t, pd->n);
   }
@@ -1052,6 +1105,7 @@ static int design_evaluate(const lhd_design_problem *p, const double *x, lhd_des
     }
     if (with_t) {
       combine_tangent(p, j, &e, out, tj, t);
+      component_tangent(p, j, tj, t);
       t->valid &= tj->valid;
     }
     combine_operator(p, j, &e, out);
@@ -1080,9 +1134,11 @@ int lhd_design_evaluate(const lhd_design_problem *p, const double *x, lhd_design
   return design_evaluate(p, x, out, ensemble_out, NULL, NULL, diag);
 }
 
-/* Central difference in the scaled variable i (one-sided at a bound) of f and g. */
+/* Central difference in the scaled variable i (one-sided at a bound) of f, g and (dc not NULL)
+ * the objectives' components. */
 static int fd_component(const lhd_design_problem *p, const double *u, size_t i, double step,
-                        double *df, double *dg) {
+                        double *df, double *dg, double *dc) {
+  size_t nc = lhd_design_components(p, NULL, 0, NULL) + lhd_design_components(p, NULL, 1, NULL);
   size_t n = p->n_vars;
   double lower, upper, us[LHD_OPT_MAX_VARIABLES], x[LHD_OPT_MAX_VARIABLES];
   double bx[LHD_OPT_MAX_VARIABLES], bu[LHD_OPT_MAX_VARIABLES]; /* the bounds, scaled */
@@ -1099,6 +1155,7 @@ static int fd_component(const lhd_design_problem *p, const double *u, size_t i, 
   if (!(hi + lo > 0)) {
     df[i] = df[n + i] = 0.0;
     for (size_t j = 0; j < p->n_constraints; j++) dg[j * n + i] = 0.0;
+    for (size_t r = 0; dc && r < nc; r++) dc[r * n + i] = 0.0;
     return LHD_OK;
   }
   lhd_design_eval ep, em;
@@ -1112,15 +1169,30 @@ static int fd_component(const lhd_design_problem *p, const double *u, size_t i, 
   if (status) return status;
   for (size_t k = 0; k < 2; k++) df[k * n + i] = (ep.f[k] - em.f[k]) / (hi + lo);
   for (size_t j = 0; j < p->n_constraints; j++) dg[j * n + i] = (ep.g[j] - em.g[j]) / (hi + lo);
+  if (dc) {
+    double cp[2 * LHD_DESIGN_COMPONENTS_MAX], cm[2 * LHD_DESIGN_COMPONENTS_MAX];
+    size_t n0 = lhd_design_components(p, &ep, 0, cp);
+    lhd_design_components(p, &ep, 1, cp + n0);
+    lhd_design_components(p, &em, 0, cm);
+    lhd_design_components(p, &em, 1, cm + n0);
+    for (size_t r = 0; r < nc; r++) dc[r * n + i] = (cp[r] - cm[r]) / (hi + lo);
+  }
   return LHD_OK;
 }
 
 int lhd_design_gradient(const lhd_design_problem *p, const double *x, double fd_step,
                         lhd_design_eval *out, double *df, double *dg, lhd_diag *diag) {
+  return lhd_design_gradient_components(p, x, fd_step, out, df, dg, NULL, diag);
+}
+
+int lhd_design_gradient_components(const lhd_design_problem *p, const double *x,
+                                   double fd_step, lhd_design_eval *out, double *df, double *dg,
+                                   double *dc, lhd_diag *diag) {
   lhd_diag_clear(diag);
   if (out) memset(out, 0, sizeof *out);
   if (!p || !x || !out || !df || (p->n_constraints && !dg) || !(fd_step > 0)) return LHD_EINVAL;
   size_t n = p->n_vars, m = p->n_constraints;
+  size_t nc = lhd_design_components(p, NULL, 0, NULL) + lhd_design_components(p, NULL, 1, NULL);
   perturbed_designs *pd = malloc(sizeof *pd);
   vehicle_tangent *t = malloc(sizeof *t);
   int status = pd && t ? LHD_OK : LHD_ENOMEM;
@@ -1144,6 +1216,7 @@ int lhd_design_gradient(const lhd_design_problem *p, const double *x, double fd_
       double dxdu = p->vars[i].scale == LHD_SCALE_LOG ? x[i] * log(10.0) : 1.0;
       for (size_t k = 0; k < 2; k++) df[k * n + i] = t->df[k][q] * dxdu;
       for (size_t j = 0; j < m; j++) dg[j * n + i] = t->dg[j][q] * dxdu;
+      for (size_t r = 0; dc && r < nc; r++) dc[r * n + i] = t->dc[r][q] * dxdu;
       done[i] = 1;
     }
   if (analytic) perturbed_free(pd);
@@ -1154,9 +1227,10 @@ int lhd_design_gradient(const lhd_design_problem *p, const double *x, double fd_
   double u[LHD_OPT_MAX_VARIABLES];
   lhd_design_to_scaled(p, x, u);
   for (size_t i = 0; i < n; i++)
-    if (!done[i] && fd_component(p, u, i, fd_step, df, dg)) {
+    if (!done[i] && fd_component(p, u, i, fd_step, df, dg, dc)) {
       for (size_t k = 0; k < 2; k++) df[k * n + i] = 0.0;
       for (size_t j = 0; j < m; j++) dg[j * n + i] = 0.0;
+      for (size_t r = 0; dc && r < nc; r++) dc[r * n + i] = 0.0;
     }
   return LHD_OK;
 }

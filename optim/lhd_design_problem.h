@@ -169,6 +169,27 @@ int lhd_design_evaluate(const lhd_design_problem *problem, const double *x, lhd_
 int lhd_design_gradient(const lhd_design_problem *problem, const double *x, double fd_step,
                         lhd_design_eval *out, double *df, double *dg, lhd_diag *diag);
 
+/* The most components an objective splits into (lhd_design_components). */
+#define LHD_DESIGN_COMPONENTS_MAX (3 * LHD_OPERATORS_MAX)
+
+/* Objective k (0 or 1) of evaluated design e as the maximum of smooth parts, each the value of
+ * a part in the objective's unit, into c (lhd_design_components(p, NULL, k, NULL) of them):
+ * with the worst-operator objective (or no population) each operator's value, and for the EU
+ * A(8) each operator's three axes (1.4 A(8)x, 1.4 A(8)y, A(8)z of operator 0, then operator
+ * 1 ...). f[k] is exactly their largest. Where two parts tie f[k] has a kink that a gradient
+ * method converges on only when it sees the parts (the optimizer's epigraph form). Returns the
+ * count (at most LHD_DESIGN_COMPONENTS_MAX), 0 when f[k] is not such a maximum (a weighted
+ * mean over operators, or a single part) or p is NULL. */
+size_t lhd_design_components(const lhd_design_problem *problem, const lhd_design_eval *e, int k,
+                             double *c);
+
+/* lhd_design_gradient with, when dc is not NULL, the gradients of the objectives' components
+ * (those of f[0], then those of f[1], lhd_design_components' order) with respect to u:
+ * dc[r * n_vars + i], derived as the objectives' are. */
+int lhd_design_gradient_components(const lhd_design_problem *problem, const double *x,
+                                   double fd_step, lhd_design_eval *out, double *df, double *dg,
+                                   double *dc, lhd_diag *diag);
+
 /* The vehicle with design x applied (a deep copy; free with lhd_vehicle_free). A variable on a
  * direction that is rigid in the vehicle file (an absent retrofit suspension, e.g.
  * axle_rear.kz) releases that direction into a spring-damper for every design x; x = NULL is

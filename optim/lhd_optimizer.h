@@ -21,6 +21,7 @@ extern "C" {
 
 #define LHD_OPT_MAX_VARIABLES 32
 #define LHD_OPT_MAX_CONSTRAINTS 32
+#define LHD_OPT_MAX_COMPONENTS 32 /* smooth parts of one objective (lhd_opt_problem) */
 
 /* Evaluate the design u (scaled, [n]): objectives f[2] and constraints g[n_constraints]
  * (normalized: g <= 0 feasible, of order 1 at a violation of the limit). Returns 0 or a
@@ -32,6 +33,14 @@ typedef int (*lhd_opt_eval_fn)(void *ctx, const double *u, double f[2], double *
  * Returns 0 or a negative LHD_E* status. */
 typedef int (*lhd_opt_gradient_fn)(void *ctx, const double *u, double f[2], double *g,
                                    double *df, double *dg);
+
+/* Evaluate the design u like lhd_opt_eval_fn and the smooth parts of each objective whose
+ * maximum it is: c[r], the n_components[0] parts of f[0] then the n_components[1] of f[1]
+ * (same normalization as f). With df, dg and dc not NULL also the gradients as
+ * lhd_opt_gradient_fn gives them and dc[r * n + i] = d c_r / d u_i; all three NULL: values
+ * only. Returns 0 or a negative LHD_E* status. */
+typedef int (*lhd_opt_components_fn)(void *ctx, const double *u, double f[2], double *g,
+                                     double *c, double *df, double *dg, double *dc);
 
 /* Called after every evaluation, in order (history). run: the sub-optimization's index. */
 typedef void (*lhd_opt_record_fn)(void *user, size_t run, const double *u, const double f[2],
@@ -45,6 +54,13 @@ typedef struct {
   size_t n_constraints;                     /* <= LHD_OPT_MAX_CONSTRAINTS */
   lhd_opt_eval_fn eval;
   lhd_opt_gradient_fn gradient;             /* may be NULL: finite differences of eval */
+  /* May be NULL. With analytic gradients a gradient-based algorithm minimizes an objective
+   * with at least two parts in epigraph form: min t over (u, t) s.t. every part <= t (and g
+   * <= 0), and bounds the other objective by bounding each of its parts. The same optimum as
+   * min max, but smooth where parts tie, which a gradient method needs to converge there. */
+  lhd_opt_components_fn components;
+  size_t n_components[2];                   /* parts of f[0] and f[1], each
+                                               <= LHD_OPT_MAX_COMPONENTS; 0 or 1: not split */
   void *ctx;
 } lhd_opt_problem;
 
@@ -61,7 +77,7 @@ typedef struct {
   size_t max_evaluations;   /* per start (a gradient evaluation counts 2n + 1, the cost of its
                                finite differences, however it is computed: both ways take the
                                same number of NLopt steps) */
-  enum lhd_opt_gradient gradient; /* default finite differences (see lhd_opt_settings_default) */
+  enum lhd_opt_gradient gradient; /* default analytic (see lhd_opt_settings_default) */
   double xtol_rel;          /* NLopt relative x tolerance in scaled variables */
   double ftol_rel;
   double fd_step;           /* central-difference step in scaled variables */
@@ -71,11 +87,10 @@ typedef struct {
   void *record_user;
 } lhd_opt_settings;
 
-/* Defaults: SLSQP, 3 starts, seed 1, 300 evaluations, finite-difference gradients, xtol 1e-7,
- * ftol 1e-10, step 1e-5, feasibility 1e-6. Finite differences stay the default for now: with
- * the design problem's analytic gradients SLSQP takes the same steps on the default study, but
- * where it stops on its budget before converging (sweep points creeping along a damping-ratio
- * bound) it returns more points infeasible by a few 1e-6, and the front loses them
+/* Defaults: SLSQP, 3 starts, seed 1, 300 evaluations, the problem's own (analytic) gradients
+ * when it has them (finite differences otherwise), xtol 1e-7, ftol 1e-10, step 1e-5,
+ * feasibility 1e-6. With the objectives' parts (lhd_opt_problem.components) the analytic mode
+ * converges where the parts of a maximum tie, as on the default study's Pareto front
  * (docs/performance.md). */
 void lhd_opt_settings_default(lhd_opt_settings *settings);
 

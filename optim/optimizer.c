@@ -14,7 +14,7 @@ void lhd_opt_settings_default(lhd_opt_settings *s) {
   s->starts = 3;
   s->seed = 1;
   s->max_evaluations = 300;
-  s->gradient = LHD_OPT_GRADIENT_FINITE_DIFFERENCE;
+  s->gradient = LHD_OPT_GRADIENT_ANALYTIC;
   s->xtol_rel = 1e-7;
   s->ftol_rel = 1e-10;
   s->fd_step = 1e-5;
@@ -64,13 +64,18 @@ typedef struct {
   size_t evaluations;
   nlopt_opt opt;
   int gradients;           /* the algorithm needs gradients */
+  int split;               /* evaluations give the objectives' parts (p->components) */
+  int epigraph;            /* minimize t subject to each part of f[objective] <= t */
+  int split_eps;           /* the bound on the other objective bounds each of its parts */
   /* cache of the last point and its central-difference gradients */
   int have;
   double u[LHD_OPT_MAX_VARIABLES], f[2], g[LHD_OPT_MAX_CONSTRAINTS];
+  double c[2 * LHD_OPT_MAX_COMPONENTS];  /* the parts, f[0]'s then f[1]'s */
   int status;
   int have_grad;
   double df[2][LHD_OPT_MAX_VARIABLES];
   double dg[LHD_OPT_MAX_CONSTRAINTS][LHD_OPT_MAX_VARIABLES];
+  double dc[2 * LHD_OPT_MAX_COMPONENTS][LHD_OPT_MAX_VARIABLES];
 } run_state;
 
 /* A design that cannot be evaluated gets these (finite, so NLopt can back off). */
@@ -79,14 +84,23 @@ typedef struct {
 
 static int stopped(const run_state *rs) { return rs->s->stop && *rs->s->stop; }
 
-static int evaluate_raw(run_state *rs, const double *u_in, double f[2], double *g) {
-  double u[LHD_OPT_MAX_VARIABLES];
+static size_t n_parts(const lhd_opt_problem *p) {
+  return p->n_components[0] + p->n_components[1];
+}
+
+/* The design u (clamped) evaluated: f, g and, in split mode, the objectives' parts c (may be
+ * NULL then). */
+static int evaluate_raw(run_state *rs, const double *u_in, double f[2], double *g, double *c) {
+  double u[LHD_OPT_MAX_VARIABLES], parts[2 * LHD_OPT_MAX_COMPONENTS];
   const lhd_opt_problem *p = rs->p;
   for (size_t i = 0; i < p->n; i++) u[i] = fmin(fmax(u_in[i], p->lower[i]), p->upper[i]);
-  int status = p->eval(p->ctx, u, f, g);
+  if (!c) c = parts;
+  int status = rs->split ? p->components(p->ctx, u, f, g, c, NULL, NULL, NULL)
+                         : p->eval(p->ctx, u, f, g);
   if (status) {
     f[0] = f[1] = BAD_OBJECTIVE;
     for (size_t j = 0; j < p->n_constraints; j++) g[j] = BAD_CONSTRAINT;
+    for (size_t r = 0; rs->split && r < n_parts(p); r++) c[r] = BAD_OBJECTIVE;
   }
   rs->evaluations++;
   if (rs->s->record) rs->s->record(rs->s->record_user, rs->run, u, f, g, status);
@@ -102,18 +116,23 @@ static int analytic(const run_state *rs) {
 static int evaluate_gradient(run_state *rs, const double *u_in, double f[2], double *g) {
   double u[LHD_OPT_MAX_VARIABLES], df[2 * LHD_OPT_MAX_VARIABLES];
   double dg[LHD_OPT_MAX_CONSTRAINTS * LHD_OPT_MAX_VARIABLES];
+  double dc[2 * LHD_OPT_MAX_COMPONENTS * LHD_OPT_MAX_VARIABLES];
   const lhd_opt_problem *p = rs->p;
-  size_t n = p->n;
+  size_t n = p->n, nc = rs->split ? n_parts(p) : 0;
   for (size_t i = 0; i < n; i++) u[i] = fmin(fmax(u_in[i], p->lower[i]), p->upper[i]);
-  int status = p->gradient(p->ctx, u, f, g, df, dg);
+  int status = rs->split ? p->components(p->ctx, u, f, g, rs->c, df, dg, dc)
+                         : p->gradient(p->ctx, u, f, g, df, dg);
   if (status) {
     f[0] = f[1] = BAD_OBJECTIVE;
     for (size_t j = 0; j < p->n_constraints; j++) g[j] = BAD_CONSTRAINT;
+    for (size_t r = 0; r < nc; r++) rs->c[r] = BAD_OBJECTIVE;
     memset(df, 0, sizeof df);
     memset(dg, 0, sizeof dg);
+    memset(dc, 0, sizeof dc);
   }
   for (int k = 0; k < 2; k++) memcpy(rs->df[k], df + (size_t)k * n, n * sizeof *df);
   for (size_t j = 0; j < p->n_constraints; j++) memcpy(rs->dg[j], dg + j * n, n * sizeof *dg);
+  for (size_t r = 0; r < nc; r++) memcpy(rs->dc[r], dc + r * n, n * sizeof *dc);
   rs->evaluations++;
   if (rs->s->record) rs->s->record(rs->s->record_user, rs->run, u, f, g, status);
   return status;
@@ -128,7 +147,7 @@ static void ensure_point_for(run_state *rs, const double *u, int grad) {
   rs->have = 1;
   rs->have_grad = grad && analytic(rs);
   rs->status = rs->have_grad ? evaluate_gradient(rs, u, rs->f, rs->g)
-                             : evaluate_raw(rs, u, rs->f, rs->g);
+                             : evaluate_raw(rs, u, rs->f, rs->g, rs->c);
 }
 
 static void ensure_point(run_state *rs, const double *u) { ensure_point_for(rs, u, 0); }
@@ -153,9 +172,9 @@ static void ensure_gradient(run_state *rs) {
     double hi = fmin(h, p->upper[i] - rs->u[i]), lo = fmin(h, rs->u[i] - p->lower[i]);
     memcpy(up, rs->u, n * sizeof *up);
     up[i] = rs->u[i] + hi;
-    evaluate_raw(rs, up, fp, gp);
+    evaluate_raw(rs, up, fp, gp, NULL);
     up[i] = rs->u[i] - lo;
-    evaluate_raw(rs, up, fm, gm);
+    evaluate_raw(rs, up, fm, gm, NULL);
     double span = hi + lo;
     for (int k = 0; k < 2; k++) rs->df[k][i] = span > 0 ? (fp[k] - fm[k]) / span : 0.0;
     for (size_t j = 0; j < m; j++) rs->dg[j][i] = span > 0 ? (gp[j] - gm[j]) / span : 0.0;
@@ -174,22 +193,50 @@ static double nlopt_objective(unsigned n, const double *u, double *grad, void *d
   return rs->f[rs->objective];
 }
 
-/* All constraints at once: g, then the epsilon bound on the other objective. */
-static void nlopt_constraints(unsigned m, double *result, unsigned n, const double *u,
+/* The epigraph form's objective: t, the last variable (its parts are constraints). */
+static double nlopt_epigraph(unsigned n, const double *x, double *grad, void *data) {
+  run_state *rs = data;
+  if (stopped(rs)) nlopt_force_stop(rs->opt);
+  if (grad) {
+    memset(grad, 0, n * sizeof *grad);
+    grad[n - 1] = 1.0;
+  }
+  return x[n - 1];
+}
+
+/* All constraints at once: g; in epigraph form each part of the minimized objective - t; then
+ * the epsilon bound on the other objective (on each of its parts in split mode). x is u, with
+ * t after it in epigraph form (nn = p->n + 1). */
+static void nlopt_constraints(unsigned m, double *result, unsigned nn, const double *x,
                               double *grad, void *data) {
   run_state *rs = data;
-  ensure_point_for(rs, u, grad != NULL);
-  size_t mc = rs->p->n_constraints;
-  for (size_t j = 0; j < mc; j++) result[j] = rs->g[j];
-  int other = 1 - rs->objective;
+  ensure_point_for(rs, x, grad != NULL);
+  if (grad) ensure_gradient(rs);
+  const lhd_opt_problem *p = rs->p;
+  size_t mc = p->n_constraints, n = p->n, row = 0;
+  int k = rs->objective, other = 1 - k;
+  if (grad) memset(grad, 0, (size_t)m * nn * sizeof *grad);
+  for (size_t j = 0; j < mc; j++, row++) {
+    result[row] = rs->g[j];
+    if (grad) memcpy(grad + row * nn, rs->dg[j], n * sizeof *grad);
+  }
+  size_t first[2] = {0, p->n_components[0]};
+  for (size_t r = 0; rs->epigraph && r < p->n_components[k]; r++, row++) {
+    result[row] = rs->c[first[k] + r] - x[n];
+    if (grad) {
+      memcpy(grad + row * nn, rs->dc[first[k] + r], n * sizeof *grad);
+      grad[row * nn + n] = -1.0;
+    }
+  }
+  if (!isfinite(rs->eps)) return;
   /* the bound is scaled by |eps| so that it is of order 1 like the other constraints */
   double scale = fabs(rs->eps) > 0 ? fabs(rs->eps) : 1.0;
-  if (m > mc) result[mc] = (rs->f[other] - rs->eps) / scale;
-  if (grad) {
-    ensure_gradient(rs);
-    for (size_t j = 0; j < mc; j++) memcpy(grad + j * n, rs->dg[j], n * sizeof *grad);
-    if (m > mc)
-      for (size_t i = 0; i < n; i++) grad[mc * n + i] = rs->df[other][i] / scale;
+  size_t bounds = rs->split_eps ? p->n_components[other] : 1;
+  for (size_t r = 0; r < bounds; r++, row++) {
+    const double *d = rs->split_eps ? rs->dc[first[other] + r] : rs->df[other];
+    double value = rs->split_eps ? rs->c[first[other] + r] : rs->f[other];
+    result[row] = (value - rs->eps) / scale;
+    for (size_t i = 0; grad && i < n; i++) grad[row * nn + i] = d[i] / scale;
   }
 }
 
@@ -231,7 +278,8 @@ int lhd_opt_minimize(const lhd_opt_problem *p, const lhd_opt_settings *s, int ob
       p->n_constraints > LHD_OPT_MAX_CONSTRAINTS || (objective != 0 && objective != 1) ||
       s->starts == 0)
     return LHD_EINVAL;
-  size_t n = p->n, m = p->n_constraints + (isfinite(eps) ? 1 : 0);
+  if (p->n_components[0] > LHD_OPT_MAX_COMPONENTS || p->n_components[1] > LHD_OPT_MAX_COMPONENTS)
+    return LHD_EINVAL;
   run_state *rs = calloc(1, sizeof *rs);
   if (!rs) return LHD_ENOMEM;
   rs->p = p;
@@ -239,29 +287,48 @@ int lhd_opt_minimize(const lhd_opt_problem *p, const lhd_opt_settings *s, int ob
   rs->objective = objective;
   rs->eps = eps;
   rs->run = run;
+  rs->gradients = s->algorithm == LHD_OPT_SLSQP || s->algorithm == LHD_OPT_MMA;
+  /* Only with the problem's own gradients: those are one-sided where two parts of a maximum
+   * tie, and a gradient method cannot converge on the kink there; central differences
+   * straddle it and average the parts' slopes, which lets it converge, so that mode keeps
+   * the plain form (and its results). */
+  rs->split = rs->gradients && analytic(rs) && p->components && n_parts(p) > 0;
+  rs->epigraph = rs->split && p->n_components[objective] > 1;
+  rs->split_eps = rs->split && isfinite(eps) && p->n_components[1 - objective] > 1;
+  size_t n = p->n, nn = n + (rs->epigraph ? 1 : 0);
+  size_t m = p->n_constraints + (rs->epigraph ? p->n_components[objective] : 0) +
+             (isfinite(eps) ? (rs->split_eps ? p->n_components[1 - objective] : 1) : 0);
   uint64_t rng = (uint64_t)s->seed * 0x2545F4914F6CDD1Dull + run;
   nlopt_srand(s->seed + run);
   lhd_opt_point incumbent;
   memset(&incumbent, 0, sizeof incumbent);
   int have_incumbent = 0, status = LHD_OK;
-  double tol[LHD_OPT_MAX_CONSTRAINTS + 1];
+  double tol[LHD_OPT_MAX_CONSTRAINTS + 2 * LHD_OPT_MAX_COMPONENTS + 1];
   for (size_t j = 0; j < m; j++) tol[j] = 1e-9;
   for (size_t start = 0; start < s->starts && !status; start++) {
     if (stopped(rs)) break;
-    double u[LHD_OPT_MAX_VARIABLES];
+    double u[LHD_OPT_MAX_VARIABLES + 1];
     for (size_t i = 0; i < n; i++)
       u[i] = start == 0 ? fmin(fmax(p->start[i], p->lower[i]), p->upper[i])
                         : p->lower[i] + uniform01(&rng) * (p->upper[i] - p->lower[i]);
-    rs->opt = nlopt_create(nlopt_of(s->algorithm), (unsigned)n);
+    rs->opt = nlopt_create(nlopt_of(s->algorithm), (unsigned)nn);
     if (!rs->opt) {
       status = LHD_EOPTIMIZER;
       break;
     }
-    rs->gradients = s->algorithm == LHD_OPT_SLSQP || s->algorithm == LHD_OPT_MMA;
     rs->have = rs->have_grad = 0;
-    nlopt_set_lower_bounds(rs->opt, p->lower);
-    nlopt_set_upper_bounds(rs->opt, p->upper);
-    nlopt_set_min_objective(rs->opt, nlopt_objective, rs);
+    double lower[LHD_OPT_MAX_VARIABLES + 1], upper[LHD_OPT_MAX_VARIABLES + 1];
+    memcpy(lower, p->lower, n * sizeof *lower);
+    memcpy(upper, p->upper, n * sizeof *upper);
+    if (rs->epigraph) { /* t starts on the objective at the start point: its parts' largest */
+      ensure_point_for(rs, u, 1);
+      u[n] = rs->f[objective];
+      lower[n] = -HUGE_VAL;
+      upper[n] = HUGE_VAL;
+    }
+    nlopt_set_lower_bounds(rs->opt, lower);
+    nlopt_set_upper_bounds(rs->opt, upper);
+    nlopt_set_min_objective(rs->opt, rs->epigraph ? nlopt_epigraph : nlopt_objective, rs);
     if (m && nlopt_add_inequality_mconstraint(rs->opt, (unsigned)m, nlopt_constraints, rs, tol) < 0)
       status = LHD_EOPTIMIZER;
     nlopt_set_xtol_rel(rs->opt, s->xtol_rel);
@@ -279,7 +346,7 @@ int lhd_opt_minimize(const lhd_opt_problem *p, const lhd_opt_settings *s, int ob
     lhd_opt_point cand;
     memset(&cand, 0, sizeof cand);
     for (size_t i = 0; i < n; i++) cand.u[i] = fmin(fmax(u[i], p->lower[i]), p->upper[i]);
-    cand.status = evaluate_raw(rs, cand.u, cand.f, cand.g);
+    cand.status = evaluate_raw(rs, cand.u, cand.f, cand.g, NULL);
     double viol = max_violation(cand.g, p->n_constraints);
     if (isfinite(eps)) viol = fmax(viol, (cand.f[1 - objective] - eps) / (fabs(eps) > 0 ? fabs(eps) : 1.0));
     cand.violation = viol;
@@ -294,7 +361,7 @@ int lhd_opt_minimize(const lhd_opt_problem *p, const lhd_opt_settings *s, int ob
   if (!status && !have_incumbent) {
     /* stopped before the first start: report the start point itself */
     memcpy(incumbent.u, p->start, n * sizeof *p->start);
-    incumbent.status = evaluate_raw(rs, incumbent.u, incumbent.f, incumbent.g);
+    incumbent.status = evaluate_raw(rs, incumbent.u, incumbent.f, incumbent.g, NULL);
     incumbent.feasible = 0;
     incumbent.nlopt_code = NLOPT_FORCED_STOP;
     incumbent.interrupted = 1;

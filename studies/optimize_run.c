@@ -37,9 +37,11 @@ static int eval_feasible(const lhd_design_problem *p, const lhd_design_eval *e, 
 /* The optimizer's view: objectives relative to the baseline, constraints normalized by their
  * scale; every evaluation goes to the history in physical units. With df (and dg), also the
  * gradients with respect to u (lhd_design_gradient), normalized the same way (g_scale taken
- * as constant: it is, but for a tyre constraint's static load under a mass variable). */
+ * as constant: it is, but for a tyre constraint's static load under a mass variable). With c,
+ * also the objectives' parts (lhd_design_components), relative to the baseline like their
+ * objective, and with dc their gradients. */
 static int evaluate_with(run_context *rc, const double *u, double f[2], double *g, double *df,
-                         double *dg) {
+                         double *dg, double *c, double *dc) {
   const lhd_design_problem *p = rc->problem;
   if (rc->n_rows == rc->cap) {
     size_t cap = rc->cap ? 2 * rc->cap : 256;
@@ -55,8 +57,8 @@ static int evaluate_with(run_context *rc, const double *u, double f[2], double *
   memset(row, 0, sizeof *row);
   lhd_design_from_scaled(p, u, row->x);
   lhd_diag why;
-  int status = df ? lhd_design_gradient(p, row->x, rc->settings->fd_step, &row->eval, df, dg,
-                                        &why)
+  int status = df ? lhd_design_gradient_components(p, row->x, rc->settings->fd_step,
+                                                   &row->eval, df, dg, dc, &why)
                   : lhd_design_evaluate(p, row->x, &row->eval, NULL, &why);
   if (status) {
     const char *text = lhd_diag_text(&why, status);
@@ -72,16 +74,28 @@ static int evaluate_with(run_context *rc, const double *u, double f[2], double *
     for (size_t k = 0; k < 2; k++) df[k * n + i] /= rc->f_base[k];
     for (size_t j = 0; j < p->n_constraints; j++) dg[j * n + i] /= row->eval.g_scale[j];
   }
+  for (size_t k = 0, r = 0; c && k < 2; k++) {
+    size_t count = lhd_design_components(p, &row->eval, (int)k, c + r);
+    for (size_t end = r + count; r < end; r++) {
+      c[r] /= rc->f_base[k];
+      for (size_t i = 0; dc && i < n; i++) dc[r * n + i] /= rc->f_base[k];
+    }
+  }
   return LHD_OK;
 }
 
 static int evaluate(void *ctx, const double *u, double f[2], double *g) {
-  return evaluate_with(ctx, u, f, g, NULL, NULL);
+  return evaluate_with(ctx, u, f, g, NULL, NULL, NULL, NULL);
 }
 
 static int evaluate_gradient(void *ctx, const double *u, double f[2], double *g, double *df,
                              double *dg) {
-  return evaluate_with(ctx, u, f, g, df, dg);
+  return evaluate_with(ctx, u, f, g, df, dg, NULL, NULL);
+}
+
+static int evaluate_components(void *ctx, const double *u, double f[2], double *g, double *c,
+                               double *df, double *dg, double *dc) {
+  return evaluate_with(ctx, u, f, g, df, dg, c, dc);
 }
 
 static void record(void *user, size_t run, const double *u, const double f[2], const double *g,
@@ -179,7 +193,9 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
   }
 
   lhd_opt_problem search = {.n = p->n_vars, .n_constraints = p->n_constraints,
-                            .eval = evaluate, .gradient = evaluate_gradient, .ctx = &rc};
+                            .eval = evaluate, .gradient = evaluate_gradient,
+                            .components = evaluate_components, .ctx = &rc};
+  for (int k = 0; k < 2; k++) search.n_components[k] = lhd_design_components(p, NULL, k, NULL);
   double lower[LHD_OPT_MAX_VARIABLES], upper[LHD_OPT_MAX_VARIABLES];
   for (size_t i = 0; i < p->n_vars; i++) {
     lower[i] = p->vars[i].lower;

@@ -3,7 +3,8 @@
  * (one contact: no wheelbase delay, a mass among the variables) and on the default vehicle with
  * the default study's design problem (two axles: the delay's exponential is differentiated; the
  * operator population; every variable, objective and constraint of the study); SLSQP's optimum
- * with them equals the one with finite differences. Also: the shared
+ * with them equals the one with finite differences; the objectives' parts (each operator's
+ * per-axis A(8), its travel) and their gradients likewise. Also: the shared
  * weighting-filter decompositions give the same bits as the first, uncached one; the response
  * tangent's values are lhd_response_evaluate's; the gradient is the same on 1 and 2 threads. */
 #include <setjmp.h>
@@ -122,6 +123,57 @@ static void check_gradient(const lhd_design_problem *p, const double *x, double 
   }
 }
 
+/* The objectives' parts (lhd_design_components): their largest is the objective, bit for bit,
+ * and their gradients (lhd_design_gradient_components) match Richardson-extrapolated central
+ * differences of the parts as check_gradient's do. Returns the number of parts of f[0]. */
+static size_t check_components(const lhd_design_problem *p, const double *x, double h,
+                               double tol) {
+  size_t n = p->n_vars, nc[2];
+  static double df[2 * LHD_OPT_MAX_VARIABLES], dg[LHD_OPT_MAX_CONSTRAINTS * LHD_OPT_MAX_VARIABLES];
+  static double dc[2 * LHD_DESIGN_COMPONENTS_MAX * LHD_OPT_MAX_VARIABLES];
+  double c[2 * LHD_DESIGN_COMPONENTS_MAX];
+  lhd_design_eval e;
+  assert_int_equal(lhd_design_gradient_components(p, x, 1e-5, &e, df, dg, dc, NULL), LHD_OK);
+  nc[0] = lhd_design_components(p, &e, 0, c);
+  nc[1] = lhd_design_components(p, &e, 1, c + nc[0]);
+  for (size_t k = 0, r = 0; k < 2; k++) {
+    if (!nc[k]) continue;
+    double largest = -INFINITY;
+    for (size_t end = r + nc[k]; r < end; r++) largest = fmax(largest, c[r]);
+    assert_true(largest == e.f[k]);
+  }
+  double u[LHD_OPT_MAX_VARIABLES];
+  lhd_design_to_scaled(p, x, u);
+  for (size_t i = 0; i < n; i++) {
+    double est[2][2 * LHD_DESIGN_COMPONENTS_MAX];
+    for (int s = 0; s < 2; s++) {
+      double step = s ? h / 2 : h, us[LHD_OPT_MAX_VARIABLES], xs[LHD_OPT_MAX_VARIABLES];
+      double cp[2 * LHD_DESIGN_COMPONENTS_MAX], cm[2 * LHD_DESIGN_COMPONENTS_MAX];
+      lhd_design_eval ep, em;
+      memcpy(us, u, n * sizeof *us);
+      us[i] = u[i] + step;
+      lhd_design_from_scaled(p, us, xs);
+      assert_int_equal(lhd_design_evaluate(p, xs, &ep, NULL, NULL), LHD_OK);
+      us[i] = u[i] - step;
+      lhd_design_from_scaled(p, us, xs);
+      assert_int_equal(lhd_design_evaluate(p, xs, &em, NULL, NULL), LHD_OK);
+      lhd_design_components(p, &ep, 0, cp);
+      lhd_design_components(p, &ep, 1, cp + nc[0]);
+      lhd_design_components(p, &em, 0, cm);
+      lhd_design_components(p, &em, 1, cm + nc[0]);
+      for (size_t r = 0; r < nc[0] + nc[1]; r++) est[s][r] = (cp[r] - cm[r]) / (2 * step);
+    }
+    for (size_t r = 0; r < nc[0] + nc[1]; r++) {
+      double ref = (4 * est[1][r] - est[0][r]) / 3;
+      double floor_ = 1e-3 * fabs(e.f[r < nc[0] ? 0 : 1]);
+      if (!close_rel(dc[r * n + i], ref, tol, floor_))
+        print_error("%s: d part %zu: %.10g vs %.10g\n", p->vars[i].param, r, dc[r * n + i], ref);
+      assert_true(close_rel(dc[r * n + i], ref, tol, floor_));
+    }
+  }
+  return nc[0];
+}
+
 typedef struct {
   lhd_vehicle veh;
   lhd_scenario sc;
@@ -196,6 +248,7 @@ static void test_quarter_car(void **state) {
   lhd_design_problem *p = &q.p;
   double x[4] = {16000, 1000, 160000, 250};
   check_gradient(p, x, 1e-3, 1e-6);
+  assert_int_equal(check_components(p, x, 1e-3, 1e-6), 3); /* the three axes, no population */
   /* the other objectives' chains: vector A(8), VDV, worst vector sum, tyre load ratio */
   enum lhd_metric_kind kinds[] = {LHD_METRIC_A8_VECTOR, LHD_METRIC_VDV8, LHD_METRIC_WORST_AV,
                                   LHD_METRIC_TYRE_LOAD_RATIO};
@@ -227,6 +280,8 @@ static void test_default_vehicle(void **state) {
     x[i] = fmin(fmax(x[i], 1.2 * p.vars[i].lower), 0.8 * p.vars[i].upper);
   }
   check_gradient(&p, x, 1e-3, 1e-6);
+  /* each operator's three axes */
+  assert_int_equal(check_components(&p, x, 1e-3, 1e-6), 3 * p.ensemble->operators.n);
   /* the same bits on two threads */
   size_t n = p.n_vars, m = p.n_constraints;
   double df1[2 * LHD_OPT_MAX_VARIABLES], dg1[LHD_OPT_MAX_CONSTRAINTS * LHD_OPT_MAX_VARIABLES];

@@ -310,8 +310,10 @@ static void test_baseline_failure_names_scenario(void **state) {
 static void test_failed_designs_in_history(void **state) {
   (void)state;
   loaded l;
+  /* finite differences: their probes step onto kz = 0, the singular designs this test needs */
   load(&l, NULL,
-       "optimizer: {algorithm: slsqp, starts: 4, seed: 3, max_evaluations: 40, pareto_points: 2}");
+       "optimizer: {algorithm: slsqp, starts: 4, seed: 3, max_evaluations: 40, pareto_points: 2,"
+       " gradient: finite_difference}");
   lhd_design_variable *v = &l.opt.problem.vars[0];
   snprintf(v->param, sizeof v->param, "suspension.kz");
   v->scale = LHD_SCALE_LINEAR;

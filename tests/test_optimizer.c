@@ -214,6 +214,101 @@ static void test_pareto_front(void **state) {
   lhd_vehicle_free(&qc.veh);
 }
 
+/* Two objectives that are maxima of smooth parts, with optima where parts tie: f0 the largest
+ * squared distance from u to the vertices P of a triangle, f1 = max(1 - u1 + u0, 1 - u1 - u0)
+ * = 1 - u1 + |u0|, and one inactive constraint u0 <= 1.8. ctx counts the evaluations. */
+static const double P[3][2] = {{1, 0}, {-0.5, 0.8}, {-0.5, -0.8}};
+
+static int kinked_components(void *ctx, const double *u, double f[2], double *g, double *c,
+                             double *df, double *dg, double *dc) {
+  ++*(size_t *)ctx;
+  double parts[5], dparts[5][2] = {{0, 0}, {0, 0}, {0, 0}, {1, -1}, {-1, -1}};
+  for (int r = 0; r < 3; r++) {
+    double d0 = u[0] - P[r][0], d1 = u[1] - P[r][1];
+    parts[r] = d0 * d0 + d1 * d1;
+    dparts[r][0] = 2 * d0;
+    dparts[r][1] = 2 * d1;
+  }
+  parts[3] = 1 - u[1] + u[0];
+  parts[4] = 1 - u[1] - u[0];
+  memcpy(c, parts, sizeof parts);
+  int first[2] = {0, 3}, count[2] = {3, 2};
+  for (int k = 0; k < 2; k++) {
+    int at = first[k]; /* the first of a tie: a one-sided derivative at the kink */
+    for (int r = first[k] + 1; r < first[k] + count[k]; r++)
+      if (parts[r] > parts[at]) at = r;
+    f[k] = parts[at];
+    for (int i = 0; df && i < 2; i++) df[k * 2 + i] = dparts[at][i];
+  }
+  g[0] = u[0] - 1.8;
+  if (dg) {
+    dg[0] = 1;
+    dg[1] = 0;
+  }
+  for (int r = 0; dc && r < 5; r++) memcpy(dc + 2 * r, dparts[r], sizeof dparts[r]);
+  return LHD_OK;
+}
+
+static int kinked_gradient(void *ctx, const double *u, double f[2], double *g, double *df,
+                           double *dg) {
+  double c[5], dc[10];
+  return kinked_components(ctx, u, f, g, c, df, dg, df ? dc : NULL);
+}
+
+static int kinked_eval(void *ctx, const double *u, double f[2], double *g) {
+  return kinked_gradient(ctx, u, f, g, NULL, NULL);
+}
+
+/* SLSQP with analytic gradients on the kinked problem, with the budget of a default-study
+ * sweep point (26 gradient steps here): in epigraph form it converges onto the ties, to the
+ * closed-form optima: min f0 at the triangle's circumcentre (0.11 / 3, 0), where the three
+ * distances are equal, f0 = (1 - 0.11 / 3)^2; min f0 s.t. f1 <= 0.5 (u1 >= 0.5 + |u0|) at
+ * (0, 0.5), the third vertex's distance 0.25 + 1.69; min f1 = -1 at (0, 2). Without the parts
+ * (min max directly, one-sided derivatives) the first ends 1e-2 above its optimum. */
+static void test_epigraph_on_tie(void **state) {
+  (void)state;
+  size_t evaluations = 0;
+  lhd_opt_problem p = {.n = 2, .lower = {-2, -2}, .upper = {2, 2}, .start = {1.5, 1.5},
+                       .n_constraints = 1, .eval = kinked_eval, .gradient = kinked_gradient,
+                       .components = kinked_components, .n_components = {3, 2},
+                       .ctx = &evaluations};
+  lhd_opt_settings s;
+  lhd_opt_settings_default(&s);
+  s.gradient = LHD_OPT_GRADIENT_ANALYTIC;
+  s.starts = 1;
+  s.max_evaluations = 125;
+  double x = 0.11 / 3;
+  const struct {
+    int objective;
+    double eps, f, u0, u1;
+  } cases[] = {{0, NAN, (1 - x) * (1 - x), x, 0.0}, {0, 0.5, 1.94, 0.0, 0.5},
+               {1, NAN, -1.0, 0.0, 2.0}};
+  for (size_t i = 0; i < 3; i++) {
+    lhd_opt_point best;
+    assert_int_equal(lhd_opt_minimize(&p, &s, cases[i].objective, cases[i].eps, 0, &best),
+                     LHD_OK);
+    print_message("case %zu: u %.9f %.9f, f %.12g, %s\n", i, best.u[0], best.u[1],
+                  best.f[cases[i].objective], lhd_opt_code_name(best.nlopt_code));
+    assert_true(best.feasible);
+    assert_close_abs(best.f[cases[i].objective], cases[i].f, 1e-6);
+    assert_close_abs(best.u[0], cases[i].u0, 1e-6);
+    assert_close_abs(best.u[1], cases[i].u1, 1e-6);
+  }
+  /* finite differences keep the plain form: the problem's parts are not asked for */
+  evaluations = 0;
+  p.components = NULL;
+  s.gradient = LHD_OPT_GRADIENT_FINITE_DIFFERENCE;
+  lhd_opt_point plain;
+  assert_int_equal(lhd_opt_minimize(&p, &s, 0, NAN, 0, &plain), LHD_OK);
+  size_t without = evaluations;
+  evaluations = 0;
+  p.components = kinked_components;
+  lhd_opt_point with;
+  assert_int_equal(lhd_opt_minimize(&p, &s, 0, NAN, 0, &with), LHD_OK);
+  assert_int_equal(evaluations, without);
+  assert_memory_equal(with.u, plain.u, 2 * sizeof *plain.u);
+}
+
 /* Non-dominated filter on a hand-made set. */
 static void test_nondominated_filter(void **state) {
   (void)state;
@@ -234,6 +329,7 @@ int main(void) {
       cmocka_unit_test(test_gradient_matches_closed_form),
       cmocka_unit_test(test_pareto_front),
       cmocka_unit_test(test_nondominated_filter),
+      cmocka_unit_test(test_epigraph_on_tie),
   };
   if (enter_scratch_dir()) return 1;
   return cmocka_run_group_tests(tests, NULL, NULL);

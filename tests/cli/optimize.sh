@@ -97,7 +97,7 @@ ensemble:
 design:
   - {param: suspension.kz, lower: 0, upper: 30000, scale: linear}
 objectives: [a8, {metric: travel, connection: suspension, sigma: 3}]
-optimizer: {algorithm: slsqp, starts: 4, seed: 3, max_evaluations: 40, pareto_points: 2}
+optimizer: {algorithm: slsqp, starts: 4, seed: 3, max_evaluations: 40, pareto_points: 2, gradient: finite_difference}
 Y
 expect_status 0 -- "$LHDOPT" optimize "$WORK/qc.yaml" --out "$WORK/qc"
 expect_grep "$WORK/err" "designs could not be evaluated (history.csv); the first, evaluation "

@@ -152,12 +152,12 @@ connections:
     a: seat
     b: cab
     point: [-2.4, 0.55, 1.5]
-    kx: {value: 199944.33814210375, source: "optimize: best design of study r1700g-short"}
+    kx: {value: 200000.00000000003, source: "optimize: best design of study r1700g-short"}
     ky: 76430
-    kz: {value: 9947.981206957627, source: "optimize: best design of study r1700g-short"}
-    cx: {value: 8000.000000000004, source: "optimize: best design of study r1700g-short"}
+    kz: {value: 12678.245310813405, source: "optimize: best design of study r1700g-short"}
+    cx: {value: 2335.117280818723, source: "optimize: best design of study r1700g-short"}
     cy: 1217
-    cz: {value: 1386.4207230876125, source: "optimize: best design of study r1700g-short"}
+    cz: {value: 1124.783406681713, source: "optimize: best design of study r1700g-short"}
     stroke: {value: 0.1, source: "assumed 100 mm suspension stroke (typical mechanical suspension seat)"}
 load_cases:
   - name: empty
@@ -217,4 +217,4 @@ operating_forces:
     rms: {value: 0, source: "off: the wheel forces above were calibrated on means over whole load-haul-dump cycles, digging included, so a bucket force would count the digging twice; give it (about 5-10 % of the 170 kN breakout force is a plausible fluctuation) with a digging-phase measurement and switch it on in draw-point scenarios only (scenario operating_forces: {bucket: 1}, others 0)"}
     centre_hz: {value: 2, source: "assumed: crowd/dig force fluctuation, 0.7-6 Hz"}
     damping_ratio: {value: 0.7, source: "assumed broad band"}
-source: "lhdopt optimize, study r1700g-short, best design for a8_m_per_s2: seat.kz = 9947.98, seat.cz = 1386.42, seat.kx = 199944, seat.cx = 8000; masses reference/r1700g.csv (Cat brochure via the seed, Tables 7.1-7.4); others as noted"
+source: "lhdopt optimize, study r1700g-short, best design for a8_m_per_s2: seat.kz = 12678.2, seat.cz = 1124.78, seat.kx = 200000, seat.cx = 2335.12; masses reference/r1700g.csv (Cat brochure via the seed, Tables 7.1-7.4); others as noted"
