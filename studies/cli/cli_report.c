@@ -1177,6 +1177,9 @@ done:
 
 /* ---- retrofit -------------------------------------------------------------------------------- */
 
+/* Most seat options a retrofit figure labels by name; more are numbered. */
+#define RETROFIT_NAMED_OPTIONS 6
+
 static void retrofit_report(report *r) {
   lhd_csv_table t;
   if (load_csv(r, "retrofit.csv", 1, &t)) return;
@@ -1186,9 +1189,29 @@ static void retrofit_report(report *r) {
   const char *names[MAX_GROUPS];
   size_t n = t.n_rows < MAX_GROUPS ? t.n_rows : MAX_GROUPS;
   for (size_t i = 0; i < n; i++) names[i] = lhd_csv_table_cell(&t, i, co);
+  /* more options than fit under a figure by name: numbered, with the key above the figures */
+  const char *labels[MAX_GROUPS];
+  char numbers[MAX_GROUPS][8];
+  int numbered = n > RETROFIT_NAMED_OPTIONS;
+  for (size_t i = 0; i < n; i++) {
+    snprintf(numbers[i], sizeof numbers[i], "%zu", i + 1);
+    labels[i] = numbered ? numbers[i] : names[i];
+  }
+  if (numbered) {
+    static const char *const key_header[] = {"number", "seat option"};
+    lhd_page_table_begin(r->page, "the seat options as numbered in the figures (retrofit.csv)",
+                         key_header, 2);
+    for (size_t i = 0; i < n; i++) {
+      lhd_page_row_begin(r->page);
+      lhd_page_text_cell(r->page, numbers[i]);
+      lhd_page_text_cell(r->page, names[i]);
+      lhd_page_row_end(r->page);
+    }
+    lhd_page_table_end(r->page);
+  }
   lhd_plot *p = new_plot("Daily exposure per axis for each seat option", "seat option",
                          "A(8), m/s²");
-  if (p && n && !lhd_plot_categories(p, names, n)) {
+  if (p && n && !lhd_plot_categories(p, labels, n)) {
     for (int a = 0; a < 3; a++) {
       char col[32], label[48];
       snprintf(col, sizeof col, "a8_%s_m_per_s2", axis_names[a]);
@@ -1212,7 +1235,7 @@ static void retrofit_report(report *r) {
     size_t nm = distinct(&ops, om, masses, MAX_GROUPS);
     lhd_plot *pm = new_plot("A(8) per operator mass for each seat option", "seat option",
                             "A(8), m/s²");
-    if (pm && !lhd_plot_categories(pm, names, n)) {
+    if (pm && !lhd_plot_categories(pm, labels, n)) {
       for (size_t m = 0; m < nm; m++) {
         double v[MAX_GROUPS];
         for (size_t i = 0; i < n; i++) {
@@ -1235,7 +1258,7 @@ static void retrofit_report(report *r) {
   static const char *const hours[] = {"hours_to_action_h", "hours_to_limit_h"};
   lhd_plot *ph = new_plot("Hours of exposure to reach the EU values", "seat option",
                           "exposure time, h");
-  if (ph && n && !lhd_plot_categories(ph, names, n)) {
+  if (ph && n && !lhd_plot_categories(ph, labels, n)) {
     for (int h = 0; h < 2; h++) {
       double *v = lhd_csv_table_numbers(&t, lhd_csv_table_column(&t, hours[h]));
       if (v) lhd_plot_bars(ph, h ? "to the limit value" : "to the action value", v, NULL, NULL, n);
