@@ -65,13 +65,82 @@ static int scenario_shares(lhd_response_basis *const *basis, size_t s) {
   return 0;
 }
 
-/* lhd_ensemble_evaluate, and with n_params > 0 lhd_ensemble_evaluate_tangent. */
+/* The daily exposure of r when every scenario succeeded (exposure_valid). */
+static int ensemble_exposure(const lhd_ensemble *ensemble, lhd_ensemble_result *r) {
+  size_t ns = r->n_scenarios;
+  r->exposure_valid = 1;
+  for (size_t s = 0; s < ns; s++) r->exposure_valid &= r->status[s] == LHD_OK;
+  if (!r->exposure_valid) return LHD_OK;
+  lhd_wbv_phase *phases = calloc(ns, sizeof *phases);
+  if (!phases) return LHD_ENOMEM;
+  for (size_t s = 0; s < ns; s++) {
+    double T = ensemble->scenarios[s].hours * 3600.0;
+    phases[s].duration_s = T;
+    phases[s].measured_s = T;
+    for (size_t a = 0; a < 3; a++) {
+      phases[s].aw_m_s2[a] = r->aw_m_s2[s][a];
+      phases[s].vdv_m_s175[a] = r->aw_m_s2[s][a] * pow(3.0 * T, 0.25);
+    }
+  }
+  int status = lhd_wbv_exposure_compute(phases, ns, NULL, &r->exposure);
+  free(phases);
+  return status;
+}
+
+/* Road level `scale` of the template r (the scenarios' statuses, outputs and static values)
+ * from the variance parts, [s * stride + y] the road's and [s * stride + ny + y] the forces'
+ * (ny = 3 + outputs), into *out. */
+static int level_result(const lhd_ensemble *ensemble, const lhd_ensemble_result *r,
+                        const double *parts, size_t stride, double scale,
+                        lhd_ensemble_result *out) {
+  memset(out, 0, sizeof *out);
+  size_t ns = r->n_scenarios, no = r->n_outputs, ny = 3 + no;
+  out->n_scenarios = ns;
+  out->n_outputs = no;
+  out->outputs = malloc((no ? no : 1) * sizeof *out->outputs);
+  out->status = malloc(ns * sizeof *out->status);
+  out->reason = malloc(ns * sizeof *out->reason);
+  out->method_used = malloc(ns * sizeof *out->method_used);
+  out->aw_m_s2 = calloc(ns, sizeof *out->aw_m_s2);
+  out->av_m_s2 = calloc(ns, sizeof *out->av_m_s2);
+  out->output_rms = calloc(ns * (no ? no : 1), sizeof *out->output_rms);
+  out->output_static = malloc(ns * (no ? no : 1) * sizeof *out->output_static);
+  if (!out->outputs || !out->status || !out->reason || !out->method_used || !out->aw_m_s2 ||
+      !out->av_m_s2 || !out->output_rms || !out->output_static) {
+    lhd_ensemble_result_free(out);
+    return LHD_ENOMEM;
+  }
+  memcpy(out->outputs, r->outputs, no * sizeof *out->outputs);
+  memcpy(out->status, r->status, ns * sizeof *out->status);
+  memcpy(out->reason, r->reason, ns * sizeof *out->reason);
+  memcpy(out->method_used, r->method_used, ns * sizeof *out->method_used);
+  memcpy(out->output_static, r->output_static, ns * no * sizeof *out->output_static);
+  for (size_t s = 0; s < ns; s++) {
+    if (r->status[s]) continue;
+    const double *road = parts + s * stride, *force = road + ny;
+    for (size_t a = 0; a < 3; a++)
+      out->aw_m_s2[s][a] = sqrt(fmax(scale * road[a] + force[a], 0.0));
+    for (size_t o = 0; o < no; o++)
+      out->output_rms[s * no + o] = sqrt(fmax(scale * road[3 + o] + force[3 + o], 0.0));
+    out->av_m_s2[s] = lhd_wbv_vector_sum(out->aw_m_s2[s], lhd_wbv_health_k);
+  }
+  int status = ensemble_exposure(ensemble, out);
+  if (status) lhd_ensemble_result_free(out);
+  return status;
+}
+
+/* lhd_ensemble_evaluate, with n_params > 0 lhd_ensemble_evaluate_tangent, with n_levels > 0
+ * lhd_ensemble_evaluate_road_levels (into levels[], result NULL). */
 static int ensemble_run(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
                         enum lhd_response_method method, int threads,
                         const lhd_ensemble_param *params, size_t np,
-                        lhd_output_filter needed, void *user, lhd_ensemble_result *result) {
+                        lhd_output_filter needed, void *user, const double *road_scale,
+                        size_t n_levels, lhd_ensemble_result *levels,
+                        lhd_ensemble_result *result) {
   if (result) memset(result, 0, sizeof *result);
-  if (!vehicle || !ensemble || !result || !ensemble->n_scenarios) return LHD_EINVAL;
+  if (levels) memset(levels, 0, n_levels * sizeof *levels);
+  if (!vehicle || !ensemble || (!result && !n_levels) || !ensemble->n_scenarios)
+    return LHD_EINVAL;
   for (size_t p = 0; p < np; p++)
     if (!params[p].lo || !params[p].hi || !(params[p].span != 0.0)) return LHD_EINVAL;
   size_t ns = ensemble->n_scenarios, nl = vehicle->n_load_cases;
@@ -153,8 +222,13 @@ static int ensemble_run(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble
   r.output_static = calloc(ns * (no ? no : 1), sizeof *r.output_static);
   if (!r.output_rms || !r.output_static) goto done;
   size_t ny = 3 + no;
-  double *d_rms = NULL;
+  double *d_rms = NULL, *parts = NULL;
   unsigned char *need = NULL;
+  /* road levels: each scenario's variance parts, the road's and the forces', for its outputs */
+  size_t stride = 0;
+  for (size_t m = 0; n_levels && m < nm; m++)
+    if (2 * (3 + n_outs[m]) > stride) stride = 2 * (3 + n_outs[m]);
+  if (n_levels && !(parts = calloc(ns * stride, sizeof *parts))) goto done;
   if (np) {
     r.n_params = np;
     r.tangent_valid = 1;
@@ -166,6 +240,7 @@ static int ensemble_run(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble
     if (!r.d_aw_m_s2 || !r.d_output_rms || !r.d_output_static || !d_rms || !need) {
       free(d_rms);
       free(need);
+      free(parts);
       goto done;
     }
     for (size_t y = 0; y < ny; y++)
@@ -179,6 +254,7 @@ static int ensemble_run(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble
   if (!basis) {
     free(d_rms);
     free(need);
+    free(parts);
     goto done;
   }
   for (size_t s = 0; method == LHD_RESPONSE_COVARIANCE && s < ns; s++) {
@@ -225,7 +301,11 @@ static int ensemble_run(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble
                                          &res, d_rms + s * np * ny);
       if (r.status[s]) tangent = 0;
     }
-    if (!tangent) {
+    if (parts) {
+      double *road = parts + s * stride, *force = road + 3 + n_outs[m];
+      r.status[s] = lhd_response_variance_parts(v, &models[m], outs[m], n_outs[m], &in, method,
+                                                road, force, &res.grid_points);
+    } else if (!tangent) {
       if (np) {
 #pragma omp atomic write
         tangent_ok = 0;
@@ -260,24 +340,18 @@ static int ensemble_run(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble
   if (np) r.tangent_valid = tangent_ok;
   free(d_rms);
   free(need);
-  r.exposure_valid = 1;
-  for (size_t s = 0; s < ns; s++) r.exposure_valid &= r.status[s] == LHD_OK;
-  if (r.exposure_valid) {
-    lhd_wbv_phase *phases = calloc(ns, sizeof *phases);
-    if (!phases) goto done;
-    for (size_t s = 0; s < ns; s++) {
-      double T = ensemble->scenarios[s].hours * 3600.0;
-      phases[s].duration_s = T;
-      phases[s].measured_s = T;
-      for (size_t a = 0; a < 3; a++) {
-        phases[s].aw_m_s2[a] = r.aw_m_s2[s][a];
-        phases[s].vdv_m_s175[a] = r.aw_m_s2[s][a] * pow(3.0 * T, 0.25);
-      }
-    }
-    status = lhd_wbv_exposure_compute(phases, ns, NULL, &r.exposure);
-    free(phases);
-    if (status) goto done;
+  if (parts) {
+    /* the levels from the template r, which is then freed */
+    status = LHD_OK;
+    for (size_t k = 0; k < n_levels && !status; k++)
+      status = level_result(ensemble, &r, parts, stride, road_scale[k], &levels[k]);
+    free(parts);
+    for (size_t k = 0; status && k < n_levels; k++) lhd_ensemble_result_free(&levels[k]);
+    lhd_ensemble_result_free(&r);
+    goto done;
   }
+  status = ensemble_exposure(ensemble, &r);
+  if (status) goto done;
   status = LHD_OK;
 done:
   for (size_t m = 0; models && m < nm; m++) {
@@ -303,7 +377,7 @@ done:
   free(model_why);
   free(outs);
   free(n_outs);
-  if (status) lhd_ensemble_result_free(&r);
+  if (status || !result) lhd_ensemble_result_free(&r);
   else *result = r;
   return status;
 }
@@ -311,7 +385,8 @@ done:
 int lhd_ensemble_evaluate(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
                           enum lhd_response_method method, int threads,
                           lhd_ensemble_result *result) {
-  return ensemble_run(vehicle, ensemble, method, threads, NULL, 0, NULL, NULL, result);
+  return ensemble_run(vehicle, ensemble, method, threads, NULL, 0, NULL, NULL, NULL, 0, NULL,
+                      result);
 }
 
 int lhd_ensemble_evaluate_tangent(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
@@ -321,5 +396,17 @@ int lhd_ensemble_evaluate_tangent(const lhd_vehicle *vehicle, const lhd_ensemble
   if (result) memset(result, 0, sizeof *result);
   if (n_params && !params) return LHD_EINVAL;
   return ensemble_run(vehicle, ensemble, LHD_RESPONSE_COVARIANCE, threads, params, n_params,
-                      needed, user, result);
+                      needed, user, NULL, 0, NULL, result);
+}
+
+int lhd_ensemble_evaluate_road_levels(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
+                                      enum lhd_response_method method, int threads,
+                                      const double *road_scale, size_t n_levels,
+                                      lhd_ensemble_result *results) {
+  if (results && n_levels) memset(results, 0, n_levels * sizeof *results);
+  if (!road_scale || !n_levels || !results) return LHD_EINVAL;
+  for (size_t k = 0; k < n_levels; k++)
+    if (!(road_scale[k] >= 0.0) || !isfinite(road_scale[k])) return LHD_EINVAL;
+  return ensemble_run(vehicle, ensemble, method, threads, NULL, 0, NULL, NULL, road_scale,
+                      n_levels, results, NULL);
 }

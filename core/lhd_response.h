@@ -137,6 +137,47 @@ int lhd_response_psd(const lhd_vehicle *vehicle, const lhd_model *model,
                      const lhd_response_input *input, const double *freq_hz, size_t n_freq,
                      double *psd);
 
+/* The variances of lhd_response_evaluate's r.m.s. values split by input, y = the three weighted
+ * seat axes, then the outputs ([3 + n_outputs] each): var_road[y] driven by the road,
+ * var_force[y] by the operating forces. The two are independent inputs, so a variance is their
+ * sum, and the road's part is proportional to its Gd(n0): the scenario on a road scaled by s
+ * (ISO 8608 classes: s = 4^offset) has the variance s var_road[y] + var_force[y] - a road
+ * roughness sweep from one solve (lhd_ensemble_evaluate_road_levels). The covariance path
+ * splits its one solve (the sums of the two parts equal lhd_response_evaluate's variances to
+ * rounding, 1e-15 relative, not bit for bit); the frequency path, and the covariance path's
+ * ill-conditioning fallback (*grid_points > 0 then, when grid_points is not NULL), evaluates
+ * the road and the forces separately on the same grid. Errors as lhd_response_evaluate. */
+int lhd_response_variance_parts(const lhd_vehicle *vehicle, const lhd_model *model,
+                                const lhd_output *outputs, size_t n_outputs,
+                                const lhd_response_input *input, enum lhd_response_method method,
+                                double *var_road, double *var_force, size_t *grid_points);
+
+/* Scenario solves (covariance or frequency path, any of the calls above; a covariance solve
+ * that falls back to the frequency path counts twice) since the process started, from every
+ * thread: what a test or a benchmark counts to see work shared. */
+unsigned long long lhd_response_solves(void);
+
+/* The covariance path's linear system of one scenario, for other solvers to compare with
+ * (bench/): z' = A z + B w driven by unit white noises w, the output rows y = C z (the three
+ * weighted seat axes, then the outputs). Noise columns 2 g and 2 g + 1 are the two road
+ * components (symmetric, antisymmetric) of contact group g, the same noises delayed by
+ * group_delay_s[g] behind the leading contacts (so the covariance is sum_g X_gg plus, for each
+ * pair with tau_h > tau_g, e^{A (tau_h - tau_g)} X_gh and its transpose, A X_gh + X_gh A^T +
+ * B_g B_h^T = 0); then one column per operating force, independent of the road. */
+typedef struct {
+  size_t n_states, n_noises, n_rows, n_groups;
+  double *A;              /* [n_states x n_states] column-major, 1/s */
+  double *B;              /* [n_states x n_noises] column-major */
+  double *C;              /* [n_rows x n_states] column-major: m/s^2, m or N per state unit */
+  double group_delay_s[LHD_MODEL_ROAD_CONTACTS_MAX]; /* [n_groups] delay behind the lead, s */
+} lhd_response_system;
+
+/* Errors: those of lhd_response_evaluate's covariance path before its solve. */
+int lhd_response_system_build(const lhd_vehicle *vehicle, const lhd_model *model,
+                              const lhd_output *outputs, size_t n_outputs,
+                              const lhd_response_input *input, lhd_response_system *out);
+void lhd_response_system_free(lhd_response_system *system);
+
 #ifdef __cplusplus
 }
 #endif

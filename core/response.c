@@ -4,6 +4,7 @@
 #include <complex.h>
 #include <lapacke.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,6 +21,11 @@
 static const int *axis_weightings(const lhd_response_input *in) {
   return in->weightings ? in->weightings : lhd_wbv_health_weighting;
 }
+
+/* Solves of a scenario (covariance or frequency path) since the process started. */
+static atomic_ullong solves;
+
+unsigned long long lhd_response_solves(void) { return atomic_load(&solves); }
 
 int lhd_response_outputs(const lhd_vehicle *vehicle, const lhd_model *model,
                          lhd_output **outputs, size_t *count) {
@@ -288,6 +294,7 @@ static void ln_quadrature_finish(ln_quadrature *q) {
 static int evaluate_frequency(const lhd_vehicle *veh, const lhd_model *model,
                               const lhd_output *outs, size_t n_out,
                               const lhd_response_input *in, lhd_response_result *res) {
+  atomic_fetch_add(&solves, 1);
   contact_set cs;
   int status = contacts_build(veh, model, in->speed_m_s, &cs);
   if (status) return status;
@@ -1361,13 +1368,46 @@ done:
   return status;
 }
 
+/* Re(c~ P~ c~^H) of the ny output rows Ct for the part P~ = K o (L R^H) of the covariance that
+ * the columns cols[0 .. nc) of L and R carry (K_ij = -1 / (l_i + conj l_j)), into var.
+ * Work: L2, R2 [N x nc], P [N x N], Tm [ny x N]. */
+static void part_variances(size_t N, size_t ny, const double complex *lam,
+                           const double complex *L, const double complex *R, const size_t *cols,
+                           size_t nc, const double complex *Ct, double complex *L2,
+                           double complex *R2, double complex *P, double complex *Tm,
+                           double *var) {
+  for (size_t y = 0; y < ny; y++) var[y] = 0.0;
+  if (!nc) return;
+  for (size_t c = 0; c < nc; c++) {
+    memcpy(L2 + N * c, L + N * cols[c], N * sizeof *L2);
+    memcpy(R2 + N * c, R + N * cols[c], N * sizeof *R2);
+  }
+  const double complex one = 1.0, zero = 0.0;
+  cblas_zgemm(CblasColMajor, CblasNoTrans, CblasConjTrans, (int)N, (int)N, (int)nc, &one, L2,
+              (int)N, R2, (int)N, &zero, P, (int)N);
+  for (size_t j = 0; j < N; j++)
+    for (size_t i = j; i < N; i++) {
+      double dr = creal(lam[i]) + creal(lam[j]), di = cimag(lam[i]) - cimag(lam[j]);
+      P[i + N * j] *= -(dr - I * di) / (dr * dr + di * di);
+    }
+  cblas_zhemm(CblasColMajor, CblasRight, CblasLower, (int)ny, (int)N, &one, P, (int)N, Ct,
+              (int)ny, &zero, Tm, (int)ny);
+  for (size_t y = 0; y < ny; y++) {
+    double complex sum = 0.0;
+    for (size_t j = 0; j < N; j++) sum += Tm[y + ny * j] * conj(Ct[y + ny * j]);
+    var[y] = creal(sum);
+  }
+}
+
 /* The covariance path; with `params` (n_params > 0) also d_rms, the derivatives of the outputs
- * `need` marks (covariance_tangent). */
+ * `need` marks (covariance_tangent); with `parts` also the variances split by input,
+ * parts[y] the road's and parts[ny + y] the operating forces' (lhd_response_variance_parts). */
 static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
                                const lhd_output *outs, size_t n_out,
                                const lhd_response_input *in, const lhd_response_param *params,
                                size_t n_params, const unsigned char *need,
-                               lhd_response_result *res, double *d_rms) {
+                               lhd_response_result *res, double *d_rms, double *parts) {
+  atomic_fetch_add(&solves, 1);
   cov_system sy;
   int status = cov_system_build(veh, model, outs, n_out, in, &sy);
   if (status) return status;
@@ -1493,6 +1533,24 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
     cov_solution so = {&sy, model, lam, V, X, Bt, Ct, var};
     status = covariance_tangent(&so, outs, n_out, in, params, n_params, need, d_rms);
   }
+  if (!status && parts) {
+    /* the road's columns: its groups' (first) and the delayed pairs' (after the forces') */
+    size_t *cols = malloc((nl ? nl : 1) * sizeof *cols), nroad = 0;
+    double complex *L2 = malloc(N * (nl ? nl : 1) * sizeof *L2);
+    double complex *R2 = malloc(N * (nl ? nl : 1) * sizeof *R2);
+    if (cols && L2 && R2) {
+      for (size_t c = 0; c < nl; c++)
+        if (c < 2 * G || c >= 2 * G + nF) cols[nroad++] = c;
+      part_variances(N, ny, lam, L, R, cols, nroad, Ct, L2, R2, P, Tm, parts);
+      for (size_t f = 0; f < nF; f++) cols[f] = 2 * G + f;
+      part_variances(N, ny, lam, L, R, cols, nF, Ct, L2, R2, P, Tm, parts + ny);
+    } else {
+      status = LHD_ENOMEM;
+    }
+    free(cols);
+    free(L2);
+    free(R2);
+  }
 done:
   cov_system_free(&sy);
   free(V);
@@ -1525,7 +1583,8 @@ int lhd_response_evaluate(const lhd_vehicle *vehicle, const lhd_model *model,
   if (method == LHD_RESPONSE_FREQUENCY)
     return evaluate_frequency(vehicle, model, outputs, n_outputs, input, result);
   int status =
-      evaluate_covariance(vehicle, model, outputs, n_outputs, input, NULL, 0, NULL, result, NULL);
+      evaluate_covariance(vehicle, model, outputs, n_outputs, input, NULL, 0, NULL, result, NULL,
+                          NULL);
   /* a near-defective model (an exactly critically damped mode) has no well-conditioned
    * eigenbasis: the frequency path, which falls back to direct solves, still gives it */
   if (status == LHD_ENUMERIC)
@@ -1542,5 +1601,98 @@ int lhd_response_tangent(const lhd_vehicle *vehicle, const lhd_model *model,
       !(input->speed_m_s > 0.0) || (n_outputs && !outputs) || (n_params && (!params || !d_rms)))
     return LHD_EINVAL;
   return evaluate_covariance(vehicle, model, outputs, n_outputs, input, params, n_params, need,
-                             result, d_rms);
+                             result, d_rms, NULL);
+}
+
+/* The frequency path's parts: the road alone (every force scaled to 0), then the forces alone
+ * (the road's Gd(n0) 0); the grid depends on the model and the speed, not on the inputs. */
+static int frequency_parts(const lhd_vehicle *vehicle, const lhd_model *model,
+                           const lhd_output *outputs, size_t n_outputs,
+                           const lhd_response_input *input, double *var_road, double *var_force,
+                           size_t *grid_points) {
+  size_t ny = 3 + n_outputs;
+  double *rms = malloc((n_outputs ? n_outputs : 1) * sizeof *rms);
+  if (!rms) return LHD_ENOMEM;
+  double zero_scale[LHD_OPERATING_FORCES_MAX] = {0};
+  lhd_road flat = *input->road;
+  flat.gd_n0_m3 = 0.0;
+  lhd_response_input part = *input;
+  int status = LHD_OK;
+  for (int k = 0; k < 2 && !status; k++) {
+    double *var = k ? var_force : var_road;
+    for (size_t y = 0; y < ny; y++) var[y] = 0.0;
+    if (k == 1 && !model->n_forces) break;
+    if (k == 0) part.force_scale = zero_scale;
+    else part.force_scale = input->force_scale, part.road = &flat;
+    lhd_response_result r = {.output_rms = rms};
+    status = evaluate_frequency(vehicle, model, outputs, n_outputs, &part, &r);
+    for (size_t y = 0; y < ny && !status; y++) {
+      double a = y < 3 ? r.aw_m_s2[y] : rms[y - 3];
+      var[y] = a * a;
+    }
+    if (!status && grid_points) *grid_points = r.grid_points;
+  }
+  free(rms);
+  return status;
+}
+
+int lhd_response_variance_parts(const lhd_vehicle *vehicle, const lhd_model *model,
+                                const lhd_output *outputs, size_t n_outputs,
+                                const lhd_response_input *input, enum lhd_response_method method,
+                                double *var_road, double *var_force, size_t *grid_points) {
+  if (!vehicle || !model || !input || !input->road || !model->has_seat || !var_road ||
+      !var_force || !(input->speed_m_s > 0.0) || (n_outputs && !outputs))
+    return LHD_EINVAL;
+  if (grid_points) *grid_points = 0;
+  if (method == LHD_RESPONSE_FREQUENCY)
+    return frequency_parts(vehicle, model, outputs, n_outputs, input, var_road, var_force,
+                           grid_points);
+  size_t ny = 3 + n_outputs;
+  double *parts = malloc(2 * ny * sizeof *parts);
+  double *rms = malloc((n_outputs ? n_outputs : 1) * sizeof *rms);
+  int status = parts && rms ? LHD_OK : LHD_ENOMEM;
+  lhd_response_result r = {.output_rms = rms};
+  if (!status)
+    status = evaluate_covariance(vehicle, model, outputs, n_outputs, input, NULL, 0, NULL, &r,
+                                 NULL, parts);
+  if (!status) {
+    memcpy(var_road, parts, ny * sizeof *parts);
+    memcpy(var_force, parts + ny, ny * sizeof *parts);
+  }
+  free(parts);
+  free(rms);
+  /* as lhd_response_evaluate: an ill-conditioned eigenbasis goes to the frequency path */
+  if (status == LHD_ENUMERIC)
+    status = frequency_parts(vehicle, model, outputs, n_outputs, input, var_road, var_force,
+                             grid_points);
+  return status;
+}
+
+int lhd_response_system_build(const lhd_vehicle *vehicle, const lhd_model *model,
+                              const lhd_output *outputs, size_t n_outputs,
+                              const lhd_response_input *input, lhd_response_system *out) {
+  if (out) memset(out, 0, sizeof *out);
+  if (!vehicle || !model || !input || !input->road || !out || !model->has_seat ||
+      !(input->speed_m_s > 0.0) || (n_outputs && !outputs))
+    return LHD_EINVAL;
+  cov_system sy;
+  int status = cov_system_build(vehicle, model, outputs, n_outputs, input, &sy);
+  if (status) return status;
+  out->n_states = sy.N;
+  out->n_noises = sy.nn;
+  out->n_rows = sy.ny;
+  out->n_groups = sy.G;
+  for (size_t g = 0; g < sy.G; g++) out->group_delay_s[g] = sy.cs.group_delay_s[g];
+  out->A = sy.ss.A, out->B = sy.ss.B, out->C = sy.Cy;
+  sy.ss.A = sy.ss.B = sy.Cy = NULL; /* handed over */
+  cov_system_free(&sy);
+  return LHD_OK;
+}
+
+void lhd_response_system_free(lhd_response_system *sys) {
+  if (!sys) return;
+  free(sys->A);
+  free(sys->B);
+  free(sys->C);
+  memset(sys, 0, sizeof *sys);
 }
