@@ -3,14 +3,18 @@
 
     /usr/bin/python3 bench/response_numpy.py DIR [REPEATS]
 
-DIR is written by `build/bench/bench_response --export DIR` (bench/compare_numpy.sh does both).
-For each vehicle in DIR it recomputes the weighted r.m.s. seat accelerations awx, awy, awz of
-every scenario on the exported grid, written as an experienced NumPy user would (vectorized
-over frequency, one batched numpy.linalg.solve per scenario), times the whole ensemble (best
-of REPEATS, default 10, file loading excluded) and prints that time, lhdopt's time
-(c_timing.csv), their ratio (NumPy / lhdopt) and the worst relative difference of the results.
-Exit status 1 if any difference exceeds 1e-6 relative. Run it through compare_numpy.sh, which
-also sets the glibc malloc tunables that keep NumPy's temporaries from being re-faulted.
+DIR is written by `build/bench/bench_response --export DIR` (bench/run and
+bench/compare_numpy.sh do both). For each case in DIR (a folder per vehicle or study) it
+recomputes the weighted r.m.s. seat accelerations awx, awy, awz of every scenario on the
+exported grid - road and operating forces, series branches (rolling tyres' slip dampers) in the
+dynamic stiffness - written as an experienced NumPy user would (vectorized over frequency, one
+batched numpy.linalg.solve per scenario), times the whole ensemble (CPU time on one thread,
+median of REPEATS, default 10, file loading excluded) and prints that time, lhdopt's time on the
+same grid (c_timing.csv, also CPU time on one thread), their ratio (NumPy / lhdopt) and the
+worst relative difference of the results. Exit status 1 if any difference exceeds 1e-6
+relative. Run it through bench/run or compare_numpy.sh, which also set the glibc malloc
+tunables that keep NumPy's temporaries from being re-faulted. With --lines it prints one line
+per case for bench/run instead: "numpy CASE NUMPY_MS LHDOPT_MS MAX_REL_DIFF".
 
 Mathematics: docs/study-format.md (frequency domain) and docs/architecture.md (weightings).
 """
@@ -26,7 +30,6 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 from scipy.integrate import trapezoid  # noqa: E402
 
-VEHICLES = ("seed-6dof", "r1700g")
 N0 = 0.1          # ISO 8608 reference spatial frequency, cycles/m
 TOLERANCE = 1e-6  # relative
 # ISO 2631-1 Annex A / ISO 8041-1 parameters (docs/architecture.md): f1 f2 f3 f4 Q4 f5 Q5 f6 Q6 K
@@ -57,20 +60,32 @@ def weighting(name, f):
 
 def load_vehicle(folder):
     """Grid, scenario table and per-scenario model arrays of one exported vehicle."""
-    read = lambda name: np.loadtxt(os.path.join(folder, name), delimiter=",", ndmin=2)
+    def read(name):
+        path = os.path.join(folder, name)
+        if not os.path.exists(path) or os.path.getsize(path) == 0:
+            return None
+        return np.loadtxt(path, delimiter=",", ndmin=2)
     grid = read("grid.csv")[:, 0]
     with open(os.path.join(folder, "scenarios.csv"), newline="") as fh:
         rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(fh)]
     models = []
     for r in rows:
         s = int(r["scenario"])
-        m = {k: read(f"s{s}_{k}.csv") for k in ("M", "K", "C", "Bk", "Bc", "seat")}
+        m = {k: read(f"s{s}_{k}.csv") for k in ("M", "K", "C", "Bk", "Bc", "seat", "Bf",
+                                                 "forces", "series", "series_map")}
         contacts = read(f"s{s}_contacts.csv")
         m["track"], m["x"] = contacts[:, 0], contacts[:, 1]
         models.append(m)
     with open(os.path.join(folder, "c_timing.csv"), newline="") as fh:
         c_seconds = float(next(csv.DictReader(fh))["seconds_per_ensemble"])
     return grid, rows, models, c_seconds
+
+
+def force_psd(f, rms, centre_hz, zeta):
+    """One-sided PSD of a band-pass operating force, N^2/Hz (core/lhd_operating_force.h)."""
+    wc, w = 2.0 * np.pi * centre_hz, 2.0 * np.pi * f
+    re, im = wc * wc - w * w, 2.0 * zeta * wc * w
+    return 2.0 * rms * rms / (zeta * wc) * im * im / (re * re + im * im)
 
 
 def scenario_aw(f, w2, m, sc):
@@ -93,9 +108,29 @@ def scenario_aw(f, w2, m, sc):
     z = m["K"] - (om**2)[:, None, None] * m["M"] + (1j * om)[:, None, None] * m["C"]  # (F, n, n)
     delay = np.exp(-1j * om[:, None] * tau)                                  # (F, p)
     bf = (m["Bk"] + (1j * om)[:, None, None] * m["Bc"]) * delay[:, None, :]  # (F, n, p)
-    x = np.linalg.solve(z, bf @ weights)                                     # (F, n, 2)
-    acc = -(om**2)[:, None, None] * (m["seat"] @ x)                          # (F, 3, 2)
-    psd = w2 * np.einsum("fak,fk->fa", np.abs(acc) ** 2, p_comp)             # (F, 3)
+    if m["series"] is not None:
+        # series branches k c s / (k + c s), c = c0 + c_speed / v: in Z, and -d z_m u at a contact
+        k, c = m["series"][:, 0], m["series"][:, 1] + m["series"][:, 2] / v
+        contact = m["series"][:, 3].astype(int)
+        d = m["series_map"]                                                  # (b, n)
+        zs = k * (1j * om[:, None] * c) / (k + 1j * om[:, None] * c)         # (F, b)
+        dz = d.T[None, :, :] * zs[:, None, :]                                # (F, n, b)
+        z = z + dz @ d
+        at = contact >= 0
+        if at.any():
+            sel = np.zeros((d.shape[0], tau.size))
+            sel[np.flatnonzero(at), contact[at]] = 1.0
+            bf = bf - (dz @ sel) * delay[:, None, :]
+    rhs = bf @ weights                                                       # (F, n, 2)
+    psd_in = p_comp
+    if m["Bf"] is not None:
+        forces = m["forces"]
+        rhs = np.concatenate([rhs, np.broadcast_to(m["Bf"], (f.size,) + m["Bf"].shape)], 2)
+        psd_in = np.concatenate(
+            [p_comp, np.stack([force_psd(f, *row) for row in forces], 1)], 1)
+    x = np.linalg.solve(z, rhs)                                              # (F, n, k)
+    acc = -(om**2)[:, None, None] * (m["seat"] @ x)                          # (F, 3, k)
+    psd = w2 * np.einsum("fak,fk->fa", np.abs(acc) ** 2, psd_in)             # (F, 3)
     return np.sqrt(trapezoid(psd, f, axis=0))
 
 
@@ -104,32 +139,44 @@ def ensemble_aw(f, models, rows):
     return np.array([scenario_aw(f, w2, m, sc) for m, sc in zip(models, rows)])
 
 
+def cases(root):
+    """The exported cases of DIR, in name order."""
+    return sorted(d for d in os.listdir(root) if os.path.isdir(os.path.join(root, d)))
+
+
 def main():
-    if len(sys.argv) not in (2, 3):
+    args = [a for a in sys.argv[1:] if a != "--lines"]
+    lines = len(args) != len(sys.argv) - 1
+    if len(args) not in (1, 2):
         sys.exit(__doc__)
-    root, repeats = sys.argv[1], int(sys.argv[2]) if len(sys.argv) == 3 else 10
+    root, repeats = args[0], int(args[1]) if len(args) == 2 else 10
     failed = False
-    for name in VEHICLES:
+    for name in cases(root):
         grid, rows, models, c_seconds = load_vehicle(os.path.join(root, name))
-        best = np.inf
+        times = []
         for _ in range(repeats):
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             aw = ensemble_aw(grid, models, rows)
-            best = min(best, time.perf_counter() - t0)
+            times.append(time.process_time() - t0)
+        took = float(np.median(times))
         ref = np.array([[r["awx"], r["awy"], r["awz"]] for r in rows])
         # an axis without motion (seed 6-DOF x, y) has no meaningful relative difference
         used = ref >= 1e-9 * ref[:, 2:3]
         rel = np.where(used, np.abs(aw - ref) / np.where(used, ref, 1.0), 0.0)
         worst = rel.max(axis=0)
         failed |= bool(worst.max() > TOLERANCE)
+        if lines:
+            print(f"numpy {name} {took * 1e3:.6f} {c_seconds * 1e3:.6f} {worst.max():.3g}")
+            continue
         print(f"{name}: {len(rows)} scenarios, {models[0]['M'].shape[0]} DOF, {grid.size} "
-              f"frequencies\n  NumPy  {best * 1e3:9.3f} ms per ensemble (best of {repeats})\n"
+              f"frequencies\n  NumPy  {took * 1e3:9.3f} ms per ensemble (median of {repeats})\n"
               f"  lhdopt {c_seconds * 1e3:9.3f} ms per ensemble\n"
-              f"  ratio NumPy/lhdopt {best / c_seconds:8.2f}  (goal >= 100)\n"
+              f"  ratio NumPy/lhdopt {took / c_seconds:8.2f}  (goal >= 100)\n"
               "  worst relative difference  " + "  ".join(
                   f"a{ax} {d:.2e}" if used[:, i].any() else f"a{ax} (no motion)"
                   for i, (ax, d) in enumerate(zip("xyz", worst))))
-    print("results agree to 1e-6" if not failed else "DIFFERENCE ABOVE 1e-6 RELATIVE")
+    if not lines:
+        print("results agree to 1e-6" if not failed else "DIFFERENCE ABOVE 1e-6 RELATIVE")
     return 1 if failed else 0
 
 
