@@ -20,6 +20,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_timing.h"
 #include "cli_threads.h"
 #include "lhd_design_problem.h"
 #include "lhd_ensemble.h"
@@ -34,40 +35,24 @@ static int more(double seconds, double t0, double t, size_t count) {
   return seconds < 0 ? (double)count < -seconds : t - t0 < seconds;
 }
 
-static int compare_doubles(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
-static double median(double *v, size_t n) {
-  qsort(v, n, sizeof *v, compare_doubles);
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-static double cpu_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* CPU seconds per run of the cases: an ensemble, a design evaluation, one with its gradient and
  * (with `frequency`) a design evaluation on the frequency path. */
 static int time_cases(const lhd_study *st, const lhd_design_problem *p, double seconds,
                       int frequency, double t_case[4]) {
   lhd_diag msg;
   size_t count = 0;
-  double t0 = cpu_s(), t = t0;
+  double t0 = bench_cpu_s(), t = t0;
   while (more(seconds, t0, t, count)) {
     lhd_ensemble_result r;
     if (lhd_ensemble_evaluate(&st->vehicle, &st->ensemble, LHD_RESPONSE_COVARIANCE, 1, &r))
       return 1;
     lhd_ensemble_result_free(&r);
     count++;
-    t = cpu_s();
+    t = bench_cpu_s();
   }
   t_case[0] = (t - t0) / (double)count;
   count = 0;
-  t0 = t = cpu_s();
+  t0 = t = bench_cpu_s();
   while (more(seconds, t0, t, count)) {
     lhd_design_eval e;
     if (lhd_design_evaluate(p, NULL, &e, NULL, &msg)) {
@@ -75,7 +60,7 @@ static int time_cases(const lhd_study *st, const lhd_design_problem *p, double s
       return 1;
     }
     count++;
-    t = cpu_s();
+    t = bench_cpu_s();
   }
   t_case[1] = (t - t0) / (double)count;
   double x[LHD_OPT_MAX_VARIABLES], df[2 * LHD_OPT_MAX_VARIABLES];
@@ -83,7 +68,7 @@ static int time_cases(const lhd_study *st, const lhd_design_problem *p, double s
   for (size_t i = 0; i < p->n_vars; i++)
     if (lhd_design_baseline(p, i, &x[i])) return 1;
   count = 0;
-  t0 = t = cpu_s();
+  t0 = t = bench_cpu_s();
   while (more(seconds, t0, t, count)) {
     lhd_design_eval e;
     if (lhd_design_gradient(p, x, 1e-5, &e, df, dg, &msg)) {
@@ -91,14 +76,14 @@ static int time_cases(const lhd_study *st, const lhd_design_problem *p, double s
       return 1;
     }
     count++;
-    t = cpu_s();
+    t = bench_cpu_s();
   }
   t_case[2] = (t - t0) / (double)count;
   if (!frequency) return 0;
   lhd_design_problem pf = *p;
   pf.method = LHD_RESPONSE_FREQUENCY;
   count = 0;
-  t0 = t = cpu_s();
+  t0 = t = bench_cpu_s();
   while (more(seconds, t0, t, count)) {
     lhd_design_eval e;
     if (lhd_design_evaluate(&pf, NULL, &e, NULL, &msg)) {
@@ -106,13 +91,11 @@ static int time_cases(const lhd_study *st, const lhd_design_problem *p, double s
       return 1;
     }
     count++;
-    t = cpu_s();
+    t = bench_cpu_s();
   }
   t_case[3] = (t - t0) / (double)count;
   return 0;
 }
-
-#define MEDIAN_BLOCKS_MAX 99
 
 int main(int argc, char **argv) {
   cli_threads_single_blas(argv); /* as the lhdopt CLI runs */
@@ -123,8 +106,8 @@ int main(int argc, char **argv) {
   if (argc == 4 && !strcmp(argv[1], "--median")) {
     blocks = atol(argv[2]);
     const char *eq = strchr(argv[3], '=');
-    if (blocks < 1 || blocks > MEDIAN_BLOCKS_MAX || !eq) {
-      fprintf(stderr, "usage: bench_design --median 1..%d LABEL=STUDY\n", MEDIAN_BLOCKS_MAX);
+    if (blocks < 1 || blocks > BENCH_BLOCKS_MAX || !eq) {
+      fprintf(stderr, "usage: bench_design --median 1..%d LABEL=STUDY\n", BENCH_BLOCKS_MAX);
       return 1;
     }
     label = argv[3];
@@ -144,14 +127,14 @@ int main(int argc, char **argv) {
   p.threads = 1;
   double t_case[4];
   if (blocks) {
-    double b[4][MEDIAN_BLOCKS_MAX];
+    double b[4][BENCH_BLOCKS_MAX];
     for (long k = 0; k < blocks; k++) {
       if (time_cases(&st, &p, 0.0, 1, t_case)) return 1;
       for (size_t c = 0; c < 4; c++) b[c][k] = t_case[c];
     }
     printf("design %.*s %.6f %.6f %.6f %.6f %zu %zu\n", (int)(strchr(label, '=') - label),
-           label, 1e3 * median(b[0], (size_t)blocks), 1e3 * median(b[1], (size_t)blocks),
-           1e3 * median(b[2], (size_t)blocks), 1e3 * median(b[3], (size_t)blocks), p.n_vars,
+           label, 1e3 * bench_median(b[0], (size_t)blocks), 1e3 * bench_median(b[1], (size_t)blocks),
+           1e3 * bench_median(b[2], (size_t)blocks), 1e3 * bench_median(b[3], (size_t)blocks), p.n_vars,
            p.n_constraints);
     lhd_study_free(&st);
     return 0;

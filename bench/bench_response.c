@@ -32,63 +32,38 @@
 #include <sys/stat.h>
 #include <time.h>
 
+#include "bench_timing.h"
+#include "cli_threads.h"
 #include "lhd_ensemble.h"
 #include "lhd_error.h"
-#include "cli_threads.h"
 #include "lhd_response.h"
 #include "lhd_response_run.h"
 #include "lhd_study_file.h"
 #include "lhd_vehicle_file.h"
 
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* CPU time of the process (all threads), s: on a machine shared with other work the single
- * thread figures are taken in it. */
-static double cpu_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int compare_doubles(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
-static double median(double *v, size_t n) {
-  qsort(v, n, sizeof *v, compare_doubles);
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 /* One timed call of a case (LHD_OK or its error). */
 typedef int (*bench_call)(void *context);
-
-#define MEDIAN_BLOCKS_MAX 99
 
 /* The median over `blocks` blocks (each at least 3 calls and 0.2 s) of the wall and CPU time
  * per call, s. */
 static int time_median(bench_call call, void *context, size_t blocks, double *wall,
                        double *cpu) {
-  double w[MEDIAN_BLOCKS_MAX], c[MEDIAN_BLOCKS_MAX];
-  if (blocks < 1 || blocks > MEDIAN_BLOCKS_MAX) return LHD_EINVAL;
+  double w[BENCH_BLOCKS_MAX], c[BENCH_BLOCKS_MAX];
+  if (blocks < 1 || blocks > BENCH_BLOCKS_MAX) return LHD_EINVAL;
   for (size_t b = 0; b < blocks; b++) {
     size_t count = 0;
-    double t0 = now_s(), c0 = cpu_s(), t = t0;
+    double t0 = bench_wall_s(), c0 = bench_cpu_s(), t = t0;
     while (count < 3 || t - t0 < 0.2) {
       int status = call(context);
       if (status) return status;
       count++;
-      t = now_s();
+      t = bench_wall_s();
     }
     w[b] = (t - t0) / (double)count;
-    c[b] = (cpu_s() - c0) / (double)count;
+    c[b] = (bench_cpu_s() - c0) / (double)count;
   }
-  *wall = median(w, blocks);
-  *cpu = median(c, blocks);
+  *wall = bench_median(w, blocks);
+  *cpu = bench_median(c, blocks);
   return LHD_OK;
 }
 
@@ -113,7 +88,7 @@ static void bench_case(const char *label, const lhd_study *st, enum lhd_response
   const lhd_ensemble *ens = &st->ensemble;
   lhd_response_run_options opt = {.control = {.threads = threads}, .method = method};
   size_t count = 0;
-  double t0 = now_s(), t = t0, a8 = 0.0;
+  double t0 = bench_wall_s(), t = t0, a8 = 0.0;
   while (t - t0 < seconds) {
     lhd_response_run_result r;
     lhd_diag diag;
@@ -124,7 +99,7 @@ static void bench_case(const char *label, const lhd_study *st, enum lhd_response
     a8 = r.ensemble.exposure.a8_m_s2;
     lhd_response_run_result_free(&r);
     count++;
-    t = now_s();
+    t = bench_wall_s();
   }
   double per = (t - t0) / (double)count;
   printf("%-10s %-10s threads %d: %9.1f ensembles/s  (%.3f ms per ensemble of %zu scenarios, "
@@ -184,7 +159,7 @@ static int export_system(const char *sub, size_t s, const lhd_vehicle *veh, cons
     write_matrix(sub, name, sys.C, sys.n_rows, sys.n_states);
     snprintf(name, sizeof name, "s%zu_cov_delays.csv", s);
     write_matrix(sub, name, sys.group_delay_s, sys.n_groups, 1);
-    /* aw x y z then every output's r.m.s., and whether the covariance path gave them */
+    /* aw x y z, then every output's r.m.s. */
     memcpy(rms, r.aw_m_s2, sizeof r.aw_m_s2);
     snprintf(name, sizeof name, "s%zu_cov_rms.csv", s);
     write_matrix(sub, name, rms, no + 3, 1);
@@ -235,16 +210,21 @@ static int grid_call(void *context) {
   return grid_evaluation(g->veh, g->ens, g->grid, g->aw);
 }
 
+/* One ensemble evaluation (lhd_ensemble_evaluate). */
 typedef struct {
   const lhd_vehicle *veh;
   const lhd_ensemble *ens;
-} cov_case;
+  enum lhd_response_method method;
+  int threads;
+  double a8;
+} ensemble_case;
 
-static int cov_call(void *context) {
-  cov_case *c = context;
+static int ensemble_call(void *context) {
+  ensemble_case *ec = context;
   lhd_ensemble_result r;
-  int status = lhd_ensemble_evaluate(c->veh, c->ens, LHD_RESPONSE_COVARIANCE, 1, &r);
+  int status = lhd_ensemble_evaluate(ec->veh, ec->ens, ec->method, ec->threads, &r);
   if (!status && !r.exposure_valid) status = LHD_ENUMERIC;
+  if (!status) ec->a8 = r.exposure.a8_m_s2;
   lhd_ensemble_result_free(&r);
   return status;
 }
@@ -277,8 +257,8 @@ static int export_case(const char *dir, const char *label, const lhd_vehicle *ve
   grid_case gc = {veh, ens, grid, aw};
   double wall, per_ensemble = 0.0, per_cov = 0.0;
   int status = time_median(grid_call, &gc, 5, &wall, &per_ensemble);
-  cov_case cc = {veh, ens};
-  if (!status) status = time_median(cov_call, &cc, 5, &wall, &per_cov);
+  ensemble_case ec = {veh, ens, LHD_RESPONSE_COVARIANCE, 1, 0.0};
+  if (!status) status = time_median(ensemble_call, &ec, 5, &wall, &per_cov);
   snprintf(path, sizeof path, "%s/c_timing.csv", sub);
   FILE *timing = fopen(path, "w");
   if (timing) {
@@ -392,31 +372,13 @@ static int sweep_call(void *context) {
   return status;
 }
 
-/* One ensemble evaluation (lhd_ensemble_evaluate). */
-typedef struct {
-  const lhd_study *study;
-  enum lhd_response_method method;
-  int threads;
-  double a8;
-} ensemble_case;
-
-static int ensemble_call(void *context) {
-  ensemble_case *ec = context;
-  lhd_ensemble_result r;
-  int status = lhd_ensemble_evaluate(&ec->study->vehicle, &ec->study->ensemble, ec->method,
-                                     ec->threads, &r);
-  if (!status && !r.exposure_valid) status = LHD_ENUMERIC;
-  if (!status) ec->a8 = r.exposure.a8_m_s2;
-  lhd_ensemble_result_free(&r);
-  return status;
-}
-
 /* --median: the machine-readable lines of bench/run for one study: the ensemble evaluation
  * itself (what a design evaluation runs per operator; `lhdopt response` adds its reports). */
 static int median_cases(const char *label, const lhd_study *st, size_t blocks) {
   for (int method = 0; method < 2; method++)
     for (int threads = 1; threads <= 2; threads++) {
-      ensemble_case ec = {st, (enum lhd_response_method)method, threads, 0.0};
+      ensemble_case ec = {&st->vehicle, &st->ensemble, (enum lhd_response_method)method, threads,
+                          0.0};
       double wall, cpu;
       int status = time_median(ensemble_call, &ec, blocks, &wall, &cpu);
       if (status) return status;
@@ -466,8 +428,8 @@ int main(int argc, char **argv) {
   const char *export_dir = NULL;
   if (argc > 2 && !strcmp(argv[1], "--median")) {
     long blocks = atol(argv[2]);
-    if (blocks < 1 || blocks > MEDIAN_BLOCKS_MAX) {
-      fprintf(stderr, "--median wants 1 .. %d blocks\n", MEDIAN_BLOCKS_MAX);
+    if (blocks < 1 || blocks > BENCH_BLOCKS_MAX) {
+      fprintf(stderr, "--median wants 1 .. %d blocks\n", BENCH_BLOCKS_MAX);
       return 1;
     }
     for (int i = 3; i < argc; i++) {

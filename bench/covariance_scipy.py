@@ -18,8 +18,10 @@ B_g the two road noises of contact group g (the same noises reach group h tau_h 
 later), B_F the forces' noises. This is lhdopt's exact wheelbase delay, not a Pade
 approximation: the delayed cross term e^{A d} X_gh of lhdopt (A X_gh + X_gh A^T + B_g B_h^T = 0)
 solves the same Lyapunov equation with the right-hand side E B_g B_h^T (E commutes with A), so
-the whole covariance is one solve (after a diagonal balancing of A). The variances are diag(C P C^T): the three weighted seat
-axes and every constraint output, the work of lhdopt's covariance path. It times the ensemble
+the whole covariance is one solve (after a diagonal balancing of A, without which
+Bartels-Stewart loses up to 1e-6 on this badly scaled system). The variances are
+diag(C P C^T): the three weighted seat axes and every constraint output, the work of lhdopt's
+covariance path. It times the ensemble
 (CPU time on one thread, median of REPEATS, default 5, file loading excluded; the matrices are
 given to SciPy, while lhdopt's time, lhd_ensemble_evaluate on one thread from c_timing.csv,
 includes assembling the models and building the systems), prints the ratio SciPy / lhdopt and

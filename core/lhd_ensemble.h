@@ -123,9 +123,9 @@ int lhd_ensemble_evaluate_tangent(const lhd_vehicle *vehicle, const lhd_ensemble
  * scenario's Gd(n0) multiplied by road_scale[k] (>= 0; 4^offset for a road.class_offset), from
  * one solve per scenario: the road's part of every variance is proportional to Gd(n0), the
  * operating forces' part does not depend on it (lhd_response_variance_parts). The values equal
- * those of n_levels lhd_ensemble_evaluate calls to rounding - not bit for bit, the split solve
- * sums its terms in another order - (5e-15 relative on the bundled models, tests/test_ensemble.c);
- * statuses, methods, outputs and static values are the same. Errors as lhd_ensemble_evaluate;
+ * those of n_levels lhd_ensemble_evaluate calls to rounding, not bit for bit (the split solve
+ * sums its terms in another order): 2e-15 relative on the default study
+ * (tests/test_road_levels.c); statuses, methods, outputs and static values are the same. Errors as lhd_ensemble_evaluate;
  * LHD_EINVAL also for no levels or a scale that is negative or not finite. */
 int lhd_ensemble_evaluate_road_levels(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
                                       enum lhd_response_method method, int threads,
