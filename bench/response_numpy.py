@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """NumPy/SciPy reference of lhdopt's frequency-domain ensemble evaluation (the benchmark).
 
-    /usr/bin/python3 bench/response_numpy.py DIR [REPEATS]
+    /usr/bin/python3 bench/response_numpy.py DIR [REPEATS] [--lines]
 
 DIR is written by `build/bench/bench_response --export DIR` (bench/run and
 bench/compare_numpy.sh do both). For each case in DIR (a folder per vehicle or study) it
