@@ -146,7 +146,10 @@ int lhd_response_psd(const lhd_vehicle *vehicle, const lhd_model *model,
  * splits its one solve (the sums of the two parts equal lhd_response_evaluate's variances to
  * rounding, 1e-15 relative, not bit for bit); the frequency path, and the covariance path's
  * ill-conditioning fallback (*grid_points > 0 then, when grid_points is not NULL), evaluates
- * the road and the forces separately on the same grid. Errors as lhd_response_evaluate. */
+ * the road and the forces separately on the same grid (its power-law tail beyond the grid is
+ * then fitted to each part, not to their sum: the same to rounding on the default study, and
+ * at most a share of that tail, below 0.02 % of an r.m.s., where the parts fall there with
+ * different powers). Errors as lhd_response_evaluate. */
 int lhd_response_variance_parts(const lhd_vehicle *vehicle, const lhd_model *model,
                                 const lhd_output *outputs, size_t n_outputs,
                                 const lhd_response_input *input, enum lhd_response_method method,
