@@ -45,6 +45,17 @@ static double sweep_against_full(const lhd_vehicle *veh, const lhd_ensemble *ens
                    LHD_OK);
   unsigned long long sweep_solves = lhd_response_solves() - before;
   assert_true(sweep_solves == per_scenario * ns);
+  /* one thread: the same bits */
+  lhd_ensemble_result one[N_LEVELS];
+  assert_int_equal(lhd_ensemble_evaluate_road_levels(veh, ens, method, 1, scale, N_LEVELS, one),
+                   LHD_OK);
+  for (size_t k = 0; k < N_LEVELS; k++) {
+    assert_memory_equal(one[k].aw_m_s2, lv[k].aw_m_s2, ns * sizeof *one[k].aw_m_s2);
+    assert_memory_equal(one[k].output_rms, lv[k].output_rms,
+                        ns * one[k].n_outputs * sizeof(double));
+    assert_true(one[k].exposure.a8_m_s2 == lv[k].exposure.a8_m_s2);
+    lhd_ensemble_result_free(&one[k]);
+  }
   lhd_scenario *sc = malloc(ns * sizeof *sc);
   assert_non_null(sc);
   double worst = 0.0;
