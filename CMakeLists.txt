@@ -11,6 +11,7 @@ endif()
 option(LHD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LHD_WERROR "Treat warnings as errors" ON)
 option(LHD_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang: configure with CC=clang)" OFF)
+option(LHD_MPI "Share doe, sensitivity and calibrate between MPI ranks when MPI is found" ON)
 
 include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
@@ -23,6 +24,12 @@ pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
 # The report's figures: PLplot with its cairo drivers (pngcairo, svgcairo; Debian
 # libplplot-dev plplot-driver-cairo), used only by reports/plot.c.
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+# MPI (Debian libopenmpi-dev openmpi-bin), optional: without it lhdopt runs on one machine and
+# behaves the same (docs/mpi.md). Only studies/parallel.c calls MPI.
+if(LHD_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
+set(LHD_HAVE_MPI ${MPI_C_FOUND})
 
 set(LHD_WARNINGS -Wall -Wextra -Wshadow -Wconversion -Wmissing-prototypes
     -Wstrict-prototypes -Wpedantic)
@@ -66,6 +73,10 @@ lhd_add_layer(lhdopt_reports reports)
 target_link_libraries(lhdopt_reports PUBLIC lhdopt_core PRIVATE PkgConfig::PLPLOT PkgConfig::FYAML)
 lhd_add_layer(lhdopt_studies studies)
 target_link_libraries(lhdopt_studies PUBLIC lhdopt_optim PRIVATE PkgConfig::FYAML OpenMP::OpenMP_C)
+if(LHD_HAVE_MPI)
+  target_link_libraries(lhdopt_studies PRIVATE MPI::MPI_C)
+  target_compile_definitions(lhdopt_studies PRIVATE LHD_HAVE_MPI)
+endif()
 
 file(GLOB LHD_PUBLIC_HEADERS CONFIGURE_DEPENDS core/lhd_*.h optim/lhd_*.h reports/lhd_*.h studies/lhd_*.h)
 add_library(lhdopt_lib
@@ -83,6 +94,9 @@ target_link_libraries(lhdopt_lib
   PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m
   PRIVATE NLopt::nlopt SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunmatrixdense_shared PkgConfig::FYAML PkgConfig::PLPLOT OpenMP::OpenMP_C)
+if(LHD_HAVE_MPI)
+  target_link_libraries(lhdopt_lib PRIVATE MPI::MPI_C)
+endif()
 # A shared liblhdopt exports only the lhd_ API (internal helpers stay inside).
 if(BUILD_SHARED_LIBS)
   target_link_options(lhdopt_lib PRIVATE "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cmake/lhdopt.map")

@@ -14,7 +14,8 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 PACKAGES=(build-essential cmake pkg-config libnlopt-dev liblapacke-dev libopenblas-dev
-          libsundials-dev libfyaml-dev libcmocka-dev python3 libplplot-dev plplot-driver-cairo)
+          libsundials-dev libfyaml-dev libcmocka-dev python3 libplplot-dev plplot-driver-cairo
+          libopenmpi-dev openmpi-bin)
 # fuzz: clang with its libFuzzer and sanitizer runtimes, and LLVM's OpenMP (clang cannot use
 # gcc's libgomp headers)
 FUZZ_PACKAGES=(clang libclang-rt-14-dev libomp-dev)

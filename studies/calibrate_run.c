@@ -2,13 +2,13 @@
 
 #include <lapacke.h>
 #include <math.h>
-#include <omp.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "lhd_model.h"
+#include "lhd_parallel.h"
 #include "lhd_response.h"
 
 /* Forward-difference step, a fraction of the scaled range. */
@@ -205,35 +205,47 @@ static double sumsq(const double *r, size_t n) {
   return s;
 }
 
+/* Jacobian column i as a task of lhd_parallel_map: the residuals at the perturbed point i. */
+typedef struct {
+  const problem *p;
+  const double *xs; /* [n_params x n_params] the perturbed points */
+} column_tasks;
+
+static int column_task(void *user, size_t i, double *r, lhd_diag *why) {
+  const column_tasks *c = user;
+  (void)why; /* a failed column stops the start; its reason is not reported */
+  return residuals(c->p, c->xs + i * c->p->n_params, r, NULL, NULL);
+}
+
 /* Forward-difference Jacobian J[n_rows x n_params] (column-major) at t with residuals r0;
- * the columns in parallel. Each point goes to the history h (when not NULL). */
+ * the columns in parallel (threads, and the ranks of an MPI job). Each point goes to the
+ * history h (when not NULL). */
 static int jacobian(const problem *p, const double *t, const double *r0, double *J, int threads,
                     history *h, size_t start, size_t iteration) {
   size_t np = p->n_params, nr = p->n_rows;
   int status = LHD_OK;
-  double *xs = malloc(np * np * sizeof *xs), *chi = malloc(np * sizeof *chi);
+  double *xs = malloc(np * np * sizeof *xs), *step = malloc(np * sizeof *step);
   int *st = calloc(np, sizeof *st);
-  if (!xs || !chi || !st) status = LHD_ENOMEM;
-  if (!status) {
-    int team = threads > 0 ? threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic) num_threads(team)
-    for (size_t i = 0; i < np; i++) {
-      double tt[LHD_OPT_MAX_VARIABLES];
-      memcpy(tt, t, np * sizeof *tt);
-      double step = tt[i] + FD_STEP <= 1.0 ? FD_STEP : -FD_STEP;
-      tt[i] += step;
-      to_physical(&p->cal->problem, tt, xs + i * np);
-      st[i] = residuals(p, xs + i * np, J + i * nr, NULL, NULL);
-      chi[i] = st[i] ? NAN : sumsq(J + i * nr, nr);
-      for (size_t k = 0; k < nr; k++) J[i * nr + k] = (J[i * nr + k] - r0[k]) / step;
-    }
-    for (size_t i = 0; i < np && !status; i++) {
-      if (h) status = history_add(h, start, iteration, 1, xs + i * np, chi[i]);
-      if (!status && st[i]) status = st[i];
-    }
+  if (!xs || !step || !st) status = LHD_ENOMEM;
+  for (size_t i = 0; i < np && !status; i++) {
+    double tt[LHD_OPT_MAX_VARIABLES];
+    memcpy(tt, t, np * sizeof *tt);
+    step[i] = tt[i] + FD_STEP <= 1.0 ? FD_STEP : -FD_STEP;
+    tt[i] += step[i];
+    to_physical(&p->cal->problem, tt, xs + i * np);
+  }
+  column_tasks c = {p, xs};
+  lhd_parallel_map_spec spec = {.n = np, .n_values = nr, .threads = threads,
+                                .task = column_task, .user = &c};
+  if (!status) status = lhd_parallel_map(&spec, st, J, NULL);
+  for (size_t i = 0; i < np && !status; i++) {
+    double chi = st[i] ? NAN : sumsq(J + i * nr, nr);
+    for (size_t k = 0; k < nr; k++) J[i * nr + k] = (J[i * nr + k] - r0[k]) / step[i];
+    if (h) status = history_add(h, start, iteration, 1, xs + i * np, chi);
+    if (!status && st[i]) status = st[i];
   }
   free(xs);
-  free(chi);
+  free(step);
   free(st);
   return status;
 }
@@ -292,7 +304,8 @@ static int lm_run(const problem *p, const double *t0, size_t start, const lhd_ru
   }
   double lambda = LM_LAMBDA0;
   for (size_t it = 1; !status && it <= p->cal->max_iterations; it++) {
-    if (ctl && ctl->stop && *ctl->stop) {
+    /* rank 0's flag: every rank of an MPI job stops at the same iteration */
+    if (lhd_parallel_agree(ctl && ctl->stop && *ctl->stop)) {
       status = LHD_EINTERRUPTED;
       break;
     }

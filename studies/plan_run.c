@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "lhd_journal.h"
+#include "lhd_parallel.h"
 
 static double now_s(void) {
   struct timespec ts;
@@ -109,7 +110,6 @@ int lhd_plan_oat(const lhd_design_problem *p, size_t points, double *x, lhd_diag
   return LHD_OK;
 }
 
-/* Ensemble-wide metric `kind` (one with a column in the metric table) of an ensemble result. */
 /* One design: its values (layout in the header), NAN on failure with diag set. */
 static int evaluate_design(const lhd_design_problem *p, const double *x, double *values,
                            size_t n_values, lhd_diag *diag) {
@@ -143,13 +143,6 @@ void lhd_plan_result_free(lhd_plan_result *r) {
   memset(r, 0, sizeof *r);
 }
 
-static char *copy_text(const char *text) {
-  size_t len = strlen(text) + 1;
-  char *copy = malloc(len);
-  if (copy) memcpy(copy, text, len);
-  return copy;
-}
-
 /* What happens to design k: taken from the journal, evaluated, or taken from the journal and
  * evaluated again only for its failure reason (the journal holds status and values, no text). */
 enum { FROM_JOURNAL, EVALUATE, REASON_ONLY };
@@ -167,6 +160,49 @@ static int open_journal(const char *path, uint64_t study_hash, lhd_journal **out
   return status;
 }
 
+/* The plan's evaluation as tasks of lhd_parallel_map. */
+typedef struct {
+  const lhd_design_problem *p;
+  const double *plan;
+  const unsigned char *todo;
+  const int *journaled; /* [n] a REASON_ONLY design's status from the journal */
+  const uint64_t *hashes;
+  lhd_journal *journal; /* rank 0's; NULL elsewhere and without a journal */
+  const lhd_run_control *control;
+  size_t n, n_values, resumed, remaining, finished;
+  double t0;
+  int io_failed;
+} plan_tasks;
+
+static int evaluate_task(void *user, size_t k, double *values, lhd_diag *why) {
+  const plan_tasks *c = user;
+  int status = evaluate_design(c->p, c->plan + k * c->p->n_vars, values, c->n_values, why);
+  if (c->todo[k] != REASON_ONLY) return status;
+  /* the journal's status stands; the evaluation only says why */
+  for (size_t q = 0; q < c->n_values; q++) values[q] = NAN;
+  if (status != c->journaled[k]) lhd_diag_set(why, "%s", lhd_strerror(c->journaled[k]));
+  return c->journaled[k];
+}
+
+/* Rank 0: journal a finished design and report progress. */
+static void design_done(void *user, size_t k, int status, const double *values) {
+  plan_tasks *c = user;
+  if (c->todo[k] != EVALUATE) return;
+  if (c->journal && lhd_journal_append(c->journal, c->hashes[k], status, values,
+                                       status ? 0 : c->n_values))
+    c->io_failed = 1;
+  c->finished++;
+  /* the caller's progress function runs on the caller's thread only */
+  lhd_run_progress_fn progress = c->control ? c->control->progress : NULL;
+  if (progress && omp_get_thread_num() == 0) {
+    char message[160];
+    double t = now_s() - c->t0, rate = (double)c->finished / (t > 0 ? t : 1e-9);
+    snprintf(message, sizeof message, "%zu/%zu designs, %.1f designs/s, ETA %.0f s",
+             c->resumed + c->finished, c->n, rate, (double)(c->remaining - c->finished) / rate);
+    progress(c->control->progress_user, message);
+  }
+}
+
 int lhd_plan_evaluate(const lhd_design_problem *problem, const double *plan, size_t n,
                       const char *journal_path, uint64_t study_hash,
                       const lhd_run_control *control, lhd_plan_result *out, lhd_diag *diag) {
@@ -180,19 +216,24 @@ int lhd_plan_evaluate(const lhd_design_problem *problem, const double *plan, siz
   lhd_design_problem p = *problem;
   p.threads = 1;
   size_t nval = LHD_PLAN_METRICS + p.n_constraints, nv = p.n_vars, cap = n ? n : 1;
-  lhd_journal *journal;
-  int status = open_journal(journal_path, study_hash, &journal, diag);
-  if (status) return status;
+  /* rank 0 alone keeps the journal and tells the other ranks what it holds */
+  lhd_journal *journal = NULL;
+  int status = lhd_parallel_rank() == 0 ? open_journal(journal_path, study_hash, &journal, diag)
+                                        : LHD_OK;
+  if ((status = lhd_parallel_agree(status))) {
+    if (!diag || !diag->text[0]) lhd_diag_set(diag, "the journal cannot be opened");
+    return status;
+  }
   lhd_plan_result r = {.n = n, .n_values = nval};
   r.status = calloc(cap, sizeof *r.status);
   r.values = calloc(cap * nval, sizeof *r.values);
   r.reason = calloc(cap, sizeof *r.reason);
   uint64_t *hashes = calloc(cap, sizeof *hashes);
-  unsigned char *todo = calloc(cap, 1);
-  if (!r.status || !r.values || !r.reason || !hashes || !todo) {
-    status = LHD_ENOMEM;
-    goto done;
-  }
+  unsigned char *todo = calloc(cap, 1), *skip = calloc(cap, 1);
+  int *journaled = calloc(cap, sizeof *journaled);
+  status = r.status && r.values && r.reason && hashes && todo && skip && journaled ? LHD_OK
+                                                                                 : LHD_ENOMEM;
+  if (status) goto done;
   size_t remaining = 0;
   for (size_t k = 0; k < n; k++) {
     hashes[k] = lhd_hash_bytes(study_hash, plan + k * nv, nv * sizeof *plan);
@@ -209,73 +250,40 @@ int lhd_plan_evaluate(const lhd_design_problem *problem, const double *plan, siz
     todo[k] = EVALUATE;
     remaining++;
   }
+  /* every rank holds every result, so that the estimators computed from them agree */
+  if ((status = lhd_parallel_broadcast(todo, cap)) ||
+      (status = lhd_parallel_broadcast(r.status, cap * sizeof *r.status)) ||
+      (status = lhd_parallel_broadcast(r.values, cap * nval * sizeof *r.values)))
+    goto done;
+  memcpy(journaled, r.status, cap * sizeof *journaled);
+  remaining = (size_t)lhd_parallel_agree((int)remaining);
+  for (size_t k = 0; k < n; k++) skip[k] = todo[k] == FROM_JOURNAL;
   r.resumed = n - remaining;
-  const volatile sig_atomic_t *stop = control ? control->stop : NULL;
-  lhd_run_progress_fn progress = control ? control->progress : NULL;
-  size_t finished = 0;
-  int io_failed = 0, out_of_memory = 0, stopped = 0;
-  double t0 = now_s();
-  int team = control && control->threads > 0 ? control->threads : omp_get_max_threads();
+  plan_tasks c = {.p = &p, .plan = plan, .todo = todo, .journaled = journaled, .hashes = hashes,
+                  .journal = journal, .control = control, .n = n, .n_values = nval,
+                  .resumed = r.resumed, .remaining = remaining, .t0 = now_s()};
   /* results land by index and the journal is keyed by design, so the outputs do not depend
-     on the thread count or on the order in which designs finish */
-#pragma omp parallel for schedule(dynamic, 1) num_threads(team)
-  for (size_t k = 0; k < n; k++) {
-    if (todo[k] == FROM_JOURNAL) continue;
-    if (stop && *stop) {
-#pragma omp atomic write
-      stopped = 1;
-      continue;
-    }
-    lhd_diag why;
-    double *v = r.values + k * nval;
-    if (todo[k] == REASON_ONLY) {
-      double scratch[LHD_PLAN_METRICS + LHD_OPT_MAX_CONSTRAINTS];
-      int again = evaluate_design(&p, plan + k * nv, scratch, nval, &why);
-      r.reason[k] = copy_text(again == r.status[k] ? lhd_diag_text(&why, again)
-                                                   : lhd_strerror(r.status[k]));
-      if (!r.reason[k]) {
-#pragma omp atomic write
-        out_of_memory = 1;
-      }
-      continue;
-    }
-    r.status[k] = evaluate_design(&p, plan + k * nv, v, nval, &why);
-    if (r.status[k] && !(r.reason[k] = copy_text(lhd_diag_text(&why, r.status[k])))) {
-#pragma omp atomic write
-      out_of_memory = 1;
-    }
-#pragma omp critical(lhd_plan_journal)
-    {
-      if (journal && lhd_journal_append(journal, hashes[k], r.status[k], v,
-                                        r.status[k] ? 0 : nval))
-        io_failed = 1;
-      finished++;
-      /* the caller's progress function runs on the caller's thread only */
-      if (progress && omp_get_thread_num() == 0) {
-        char message[160];
-        double t = now_s() - t0, rate = (double)finished / (t > 0 ? t : 1e-9);
-        snprintf(message, sizeof message, "%zu/%zu designs, %.1f designs/s, ETA %.0f s",
-                 r.resumed + finished, n, rate, (double)(remaining - finished) / rate);
-        progress(control->progress_user, message);
-      }
-    }
-  }
-  r.seconds = now_s() - t0;
-  if (io_failed) {
+     on the rank or thread count or on the order in which designs finish */
+  lhd_parallel_map_spec spec = {.n = n, .n_values = nval, .skip = skip,
+                                .threads = control ? control->threads : 0,
+                                .task = evaluate_task, .done = design_done, .user = &c,
+                                .stop = control ? control->stop : NULL};
+  status = lhd_parallel_map(&spec, r.status, r.values, r.reason);
+  r.seconds = now_s() - c.t0;
+  if (lhd_parallel_agree(c.io_failed)) {
     lhd_diag_set(diag, "cannot write the journal %s", journal_path);
     status = LHD_EIO;
-  } else if (out_of_memory) {
-    status = LHD_ENOMEM;
-  } else if (stopped) {
+  } else if (status == LHD_EINTERRUPTED) {
     lhd_diag_set(diag, "interrupted after %zu of %zu designs (the journal keeps them)",
-                 r.resumed + finished, n);
-    status = LHD_EINTERRUPTED;
+                 r.resumed + c.finished, n);
   }
 done:
   if (status == LHD_ENOMEM)
     lhd_diag_set(diag, "%s evaluating %zu designs", lhd_strerror(status), n);
   free(hashes);
   free(todo);
+  free(skip);
+  free(journaled);
   lhd_journal_close(journal);
   if (status) lhd_plan_result_free(&r);
   else *out = r;

@@ -17,6 +17,7 @@
 #include "lhd_error.h"
 #include "lhd_json.h"
 #include "lhd_output_dir.h"
+#include "lhd_parallel.h"
 #include "lhd_table.h"
 #include "lhd_vehicle_yaml.h"
 
@@ -376,6 +377,10 @@ int lhd_cmd_calibrate(int argc, char **argv) {
   cli_progress_end(&progress);
   if (status) {
     cli_error("calibrate: %s", lhd_diag_text(&message, status));
+    goto done;
+  }
+  if (lhd_parallel_rank() != 0) { /* rank 0 of an MPI job writes the files (docs/mpi.md) */
+    exit_code = LHD_EXIT_OK;
     goto done;
   }
   results res = {file, &st, cal, &run};

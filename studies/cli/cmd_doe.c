@@ -15,6 +15,7 @@
 #include "lhd_error.h"
 #include "lhd_optimization_file.h"
 #include "lhd_output_dir.h"
+#include "lhd_parallel.h"
 #include "lhd_plan_run.h"
 #include "lhd_table.h"
 
@@ -128,13 +129,15 @@ int lhd_cmd_doe(int argc, char **argv) {
   /* doe.csv is staged and replaces the folder on success; the journal is live in DIR itself
      (it must survive a kill) and is carried over into the new folder (lhd_output_dir.h) */
   lhd_output_dir *od = NULL;
-  if ((st_code = lhd_output_dir_begin(out_dir, &od)) || (st_code = lhd_make_directory(out_dir)) ||
-      (st_code = lhd_output_dir_keep(od, "journal.txt"))) {
+  int root = lhd_parallel_rank() == 0; /* of an MPI job: writes the files (docs/mpi.md) */
+  if (root &&
+      ((st_code = lhd_output_dir_begin(out_dir, &od)) || (st_code = lhd_make_directory(out_dir)) ||
+       (st_code = lhd_output_dir_keep(od, "journal.txt")))) {
     cli_error("doe: cannot create directory %s: %s", out_dir,
               lhd_atomic_file_strerror(st_code, errno));
     lhd_output_dir_abort(od);
-    goto done;
   }
+  if (lhd_parallel_agree(root ? st_code : LHD_OK)) goto done;
   cli_join_path(path, sizeof path, out_dir, "journal.txt");
   cli_progress progress;
   lhd_run_control control = {.threads = (int)threads, .progress = show_progress,
@@ -145,6 +148,10 @@ int lhd_cmd_doe(int argc, char **argv) {
   if (st_code) {
     cli_error("doe: %s", lhd_diag_text(&message, st_code));
     lhd_output_dir_abort(od);
+    goto done;
+  }
+  if (!root) {
+    exit_code = LHD_EXIT_OK;
     goto done;
   }
   results res = {&d, &r};

@@ -12,6 +12,7 @@
 #include "lhd_error.h"
 #include "lhd_optimization_file.h"
 #include "lhd_output_dir.h"
+#include "lhd_parallel.h"
 #include "lhd_plan_run.h"
 #include "lhd_sensitivity_run.h"
 #include "lhd_table.h"
@@ -150,12 +151,13 @@ int lhd_cmd_sensitivity(int argc, char **argv) {
   }
   /* the CSV files are staged and replace the folder on success; the journal is live in DIR
      itself (it must survive a kill) and is carried over into the new folder (lhd_output_dir.h) */
-  if ((status = lhd_output_dir_begin(out_dir, &od)) || (status = lhd_make_directory(out_dir)) ||
-      (status = lhd_output_dir_keep(od, "journal.txt"))) {
+  int root = lhd_parallel_rank() == 0; /* of an MPI job: writes the files (docs/mpi.md) */
+  if (root &&
+      ((status = lhd_output_dir_begin(out_dir, &od)) || (status = lhd_make_directory(out_dir)) ||
+       (status = lhd_output_dir_keep(od, "journal.txt"))))
     cli_error("sensitivity: cannot create directory %s: %s", out_dir,
               lhd_atomic_file_strerror(status, errno));
-    goto done;
-  }
+  if (lhd_parallel_agree(root ? status : LHD_OK)) goto done;
   cli_join_path(journal, sizeof journal, out_dir, "journal.txt");
   cli_progress progress;
   lhd_run_control control = {.threads = (int)threads, .progress = show_progress,
@@ -165,6 +167,10 @@ int lhd_cmd_sensitivity(int argc, char **argv) {
   cli_progress_end(&progress);
   if (status) {
     cli_error("sensitivity: %s", lhd_diag_text(&message, status));
+    goto done;
+  }
+  if (!root) {
+    exit_code = LHD_EXIT_OK;
     goto done;
   }
   const lhd_sensitivity_var *vr = res.vars;

@@ -5,26 +5,29 @@
 
 #include "commands.h"
 #include "cli_threads.h"
+#include "lhd_parallel.h"
 
 typedef struct {
   const char *name;
   int (*fn)(int argc, char **argv);
   const char *help;
+  int shares_work; /* runs on every rank of an MPI job and shares its evaluations (docs/mpi.md);
+                      the other commands run on rank 0 alone */
 } command;
 
 static const command commands[] = {
-    {"modes", lhd_cmd_modes, "natural and damped modes of a vehicle; export M, K, C"},
-    {"response", lhd_cmd_response, "weighted seat vibration and A(8) over a study's ensemble"},
+    {"modes", lhd_cmd_modes, "natural and damped modes of a vehicle; export M, K, C", 0},
+    {"response", lhd_cmd_response, "weighted seat vibration and A(8) over a study's ensemble", 0},
     {"simulate", lhd_cmd_simulate,
-     "time-domain run (CVODE): rough road, bucket impacts, end-stops"},
-    {"optimize", lhd_cmd_optimize, "NLopt search of seat, cab-mount and suspension parameters"},
-    {"doe", lhd_cmd_doe, "design of experiments over the design variables, resumable"},
-    {"sensitivity", lhd_cmd_sensitivity, "OAT sweeps, Morris effects and Sobol indices, resumable"},
-    {"retrofit", lhd_cmd_retrofit, "best seat spring/damper (or catalogue seat) for a machine"},
-    {"seattest", lhd_cmd_seattest, "laboratory seat test: SEAT on ISO 7096 inputs, damping test"},
-    {"wbv", lhd_cmd_wbv, "ISO 2631-1 evaluation of a measured seat accelerometer log"},
-    {"calibrate", lhd_cmd_calibrate, "fit named parameters to measured logs and numbers"},
-    {"report", lhd_cmd_report, "an output folder as one HTML page with figures (PNG, SVG)"},
+     "time-domain run (CVODE): rough road, bucket impacts, end-stops", 0},
+    {"optimize", lhd_cmd_optimize, "NLopt search of seat, cab-mount and suspension parameters", 0},
+    {"doe", lhd_cmd_doe, "design of experiments over the design variables, resumable", 1},
+    {"sensitivity", lhd_cmd_sensitivity, "OAT sweeps, Morris effects and Sobol indices, resumable", 1},
+    {"retrofit", lhd_cmd_retrofit, "best seat spring/damper (or catalogue seat) for a machine", 0},
+    {"seattest", lhd_cmd_seattest, "laboratory seat test: SEAT on ISO 7096 inputs, damping test", 0},
+    {"wbv", lhd_cmd_wbv, "ISO 2631-1 evaluation of a measured seat accelerometer log", 0},
+    {"calibrate", lhd_cmd_calibrate, "fit named parameters to measured logs and numbers", 1},
+    {"report", lhd_cmd_report, "an output folder as one HTML page with figures (PNG, SVG)", 0},
 };
 
 static void usage(FILE *out) {
@@ -68,8 +71,11 @@ static int run(int argc, char **argv) {
     printf("lhdopt %s\n", LHD_VERSION);
     return LHD_EXIT_OK;
   }
-  for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-    if (!strcmp(argv[1], commands[i].name)) return commands[i].fn(argc - 1, argv + 1);
+  for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
+    if (strcmp(argv[1], commands[i].name)) continue;
+    if (!commands[i].shares_work && lhd_parallel_rank() != 0) return LHD_EXIT_OK;
+    return commands[i].fn(argc - 1, argv + 1);
+  }
   fprintf(stderr, "lhdopt: unknown command '%s'\n", argv[1]);
   usage(stderr);
   return LHD_EXIT_USAGE;
@@ -77,5 +83,15 @@ static int run(int argc, char **argv) {
 
 int main(int argc, char **argv) {
   cli_threads_single_blas(argv); /* one BLAS thread: lhdopt's own threads do the work */
-  return finish(run(argc, argv));
+  lhd_diag why;
+  if (lhd_parallel_init(&argc, &argv, &why)) {
+    fprintf(stderr, "lhdopt: %s\n", why.text);
+    return LHD_EXIT_FAILURE;
+  }
+  /* rank 0 alone speaks for an MPI job; the others read the same inputs and fail the same
+     way, so their messages would only repeat rank 0's */
+  if (lhd_parallel_rank() != 0 && (!freopen("/dev/null", "w", stdout) ||
+                                   !freopen("/dev/null", "w", stderr)))
+    return lhd_parallel_finalize(LHD_EXIT_FAILURE);
+  return lhd_parallel_finalize(finish(run(argc, argv)));
 }
