@@ -22,8 +22,24 @@ endforeach()
 
 # End-to-end CLI tests: each tests/cli/*.sh gets the lhdopt binary, the source dir and a scratch dir.
 file(GLOB LHD_CLI_TESTS CONFIGURE_DEPENDS cli/*.sh)
+list(REMOVE_ITEM LHD_CLI_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi.sh)
 foreach(script ${LHD_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli_${name}
     COMMAND bash ${script} $<TARGET_FILE:lhdopt> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${name})
 endforeach()
+
+# Under MPI (docs/mpi.md): the distributed map's unit test on two ranks, and the CLI's doe,
+# sensitivity and calibrate under mpirun against their serial runs. Two ranks on any machine
+# (--oversubscribe); root, as in CI, needs Open MPI's consent.
+if(LHD_HAVE_MPI)
+  set(LHD_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  add_test(NAME test_parallel_mpi
+    COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:test_parallel>)
+  set_tests_properties(test_parallel_mpi PROPERTIES TIMEOUT 120
+    ENVIRONMENT "${LHD_MPI_ENV};OMP_NUM_THREADS=2;OPENBLAS_NUM_THREADS=1")
+  add_test(NAME cli_mpi
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi.sh $<TARGET_FILE:lhdopt> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/cli_mpi ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(cli_mpi PROPERTIES TIMEOUT 600 ENVIRONMENT "${LHD_MPI_ENV}")
+endif()

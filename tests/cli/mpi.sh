@@ -1,0 +1,87 @@
+# End-to-end under MPI (docs/mpi.md): `mpirun -n 2` of doe, sensitivity and calibrate writes
+# the same folders as the serial runs with 1 and 2 threads (byte for byte; the journal holds the
+# same lines, in the order they finished); a killed mpirun resumes to the same files; a bad input
+# fails with one message, exit 1, no files and no hang. Registered only when MPI was found; the
+# fourth argument is the launcher.
+source "$(dirname "$0")/lib.bash" "$@"
+MPIEXEC=$4
+# root in CI needs Open MPI's consent; two ranks on any machine
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+MPIRUN=(timeout 300 "$MPIEXEC" -n 2 --oversubscribe)
+
+# expect_same_folder DIR EXPECTED: the same files, byte-identical but for the journal's order
+expect_same_folder() {
+  if diff -r -x journal.txt "$2" "$1" >"$WORK/diff" &&
+     { [ ! -e "$2/journal.txt" ] || cmp -s <(sort "$2/journal.txt") <(sort "$1/journal.txt"); }; then
+    PASSES=$((PASSES + 1))
+  else
+    echo "FAIL: $1 differs from $2"; head -10 "$WORK/diff"; FAILS=$((FAILS + 1))
+  fi
+}
+
+# expect_count FILE PATTERN N: N lines of FILE contain the fixed string PATTERN
+expect_count() {
+  local got; got=$(grep -cF -- "$2" "$1")
+  if [ "$got" = "$3" ]; then PASSES=$((PASSES + 1)); else
+    echo "FAIL: $1 has $got lines with '$2', want $3"; sed 's/^/  | /' "$1" | head -8
+    FAILS=$((FAILS + 1)); fi
+}
+
+for run in doe:doe-seat.yaml sensitivity:sensitivity-seat.yaml calibrate:calibration-example.yaml; do
+  cmd=${run%%:*} study=${run#*:}
+  expect_status 0 -- "$LHDOPT" "$cmd" "$study" --out "$WORK/$cmd-1" --threads 1
+  expect_status 0 -- "$LHDOPT" "$cmd" "$study" --out "$WORK/$cmd-2" --threads 2
+  expect_status 0 -- "${MPIRUN[@]}" "$LHDOPT" "$cmd" "$study" --out "$WORK/$cmd-mpi"
+  # rank 0 alone prints: one summary line
+  expect_count "$WORK/out" "study ${study%.yaml}:" 1
+  expect_same_folder "$WORK/$cmd-mpi" "$WORK/$cmd-1"
+  expect_same_folder "$WORK/$cmd-2" "$WORK/$cmd-1"
+done
+# one thread per rank given explicitly, and a rank count that does not divide the plan
+expect_status 0 -- "${MPIRUN[@]}" "$LHDOPT" doe doe-seat.yaml --out "$WORK/doe-mpi-t1" --threads 1
+expect_same_folder "$WORK/doe-mpi-t1" "$WORK/doe-1"
+expect_status 0 -- timeout 300 "$MPIEXEC" -n 5 --oversubscribe "$LHDOPT" doe doe-seat.yaml \
+  --out "$WORK/doe-mpi-5" --threads 1
+expect_same_folder "$WORK/doe-mpi-5" "$WORK/doe-1"
+
+# a larger plan: the job killed mid-run (SIGTERM to mpirun, which ends its ranks), then resumed
+# under mpirun: identical to an uninterrupted serial run
+sed 's/points: 24/points: 1500/; s/name: doe-seat/name: doe-big/' "$SRC/studies/doe-seat.yaml" > "$WORK/big.yaml"
+cp -r "$SRC/studies/vehicles" "$WORK/vehicles"
+expect_status 0 -- "$LHDOPT" doe "$WORK/big.yaml" --out "$WORK/full" --threads 2
+"${MPIRUN[@]}" "$LHDOPT" doe "$WORK/big.yaml" --out "$WORK/resumed" >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 4000); do
+  [ -f "$WORK/resumed/journal.txt" ] && [ "$(wc -l < "$WORK/resumed/journal.txt")" -gt 100 ] && break
+  sleep 0.005
+done
+kill -TERM $pid 2>/dev/null
+wait $pid 2>/dev/null
+done_lines=$(($(wc -l < "$WORK/resumed/journal.txt") - 1))
+if [ "$done_lines" -gt 0 ] && [ "$done_lines" -lt 1500 ]; then PASSES=$((PASSES + 1)); else
+  echo "FAIL: the kill did not land mid-run ($done_lines of 1500 points journaled)"; FAILS=$((FAILS + 1)); fi
+expect_no_file "$WORK/resumed/doe.csv"
+expect_status 0 -- "${MPIRUN[@]}" "$LHDOPT" doe "$WORK/big.yaml" --out "$WORK/resumed"
+expect_grep "$WORK/out" "($done_lines from the journal"
+expect_same_folder "$WORK/resumed" "$WORK/full"
+
+# bad input: every rank reads it and fails; rank 0 alone says so, nothing is written
+sed 's/hours: 4}/hours: 4, bogus: 1}/' "$SRC/studies/doe-seat.yaml" > "$WORK/bad.yaml"
+for cmd in doe sensitivity calibrate; do
+  expect_status 1 -- "${MPIRUN[@]}" "$LHDOPT" "$cmd" "$WORK/bad.yaml" --out "$WORK/bad-$cmd"
+  expect_count "$WORK/err" "lhdopt: $WORK/bad.yaml:" 1
+  expect_count "$WORK/err" "error: unknown key 'bogus'" 1
+  expect_no_file "$WORK/bad-$cmd"
+done
+# a failure rank 0 alone sees (a journal of other inputs): the others follow it, no hang
+mkdir -p "$WORK/other"
+printf 'lhdopt-journal 1 0123456789abcdef\n' > "$WORK/other/journal.txt"
+expect_status 1 -- "${MPIRUN[@]}" "$LHDOPT" doe doe-seat.yaml --out "$WORK/other"
+expect_count "$WORK/err" "belongs to other study inputs" 1
+expect_no_file "$WORK/other/doe.csv"
+# a command that does not share work runs on rank 0 alone: its files and report once
+expect_status 0 -- "${MPIRUN[@]}" "$LHDOPT" response doe-seat.yaml --out "$WORK/response-mpi"
+expect_count "$WORK/out" "daily exposure over" 1
+expect_status 0 -- "$LHDOPT" response doe-seat.yaml --out "$WORK/response-1"
+expect_same_folder "$WORK/response-mpi" "$WORK/response-1"
+finish
