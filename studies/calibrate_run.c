@@ -226,7 +226,7 @@ static int jacobian(const problem *p, const double *t, const double *r0, double 
   int status = LHD_OK;
   double *xs = malloc(np * np * sizeof *xs), *step = malloc(np * sizeof *step);
   int *st = calloc(np, sizeof *st);
-  if (!xs || !step || !st) status = LHD_ENOMEM;
+  if (lhd_parallel_any(!xs || !step || !st)) status = LHD_ENOMEM;
   for (size_t i = 0; i < np && !status; i++) {
     double tt[LHD_OPT_MAX_VARIABLES];
     memcpy(tt, t, np * sizeof *tt);

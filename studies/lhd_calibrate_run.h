@@ -13,9 +13,11 @@
  *
  * Search. Levenberg-Marquardt in the parameters' scaled coordinates mapped onto [0, 1] (log10
  * for scale: log), steps projected onto the bounds, a forward-difference Jacobian (step 1e-6 of
- * the range; its columns evaluated in parallel, control->threads) and the normal equations
- * solved with LAPACKE; from the baseline (clamped into the bounds) and starts - 1 points drawn
- * uniformly in the box (deterministic for a seed). The best end point over the starts wins.
+ * the range; its columns evaluated in parallel, control->threads, and across the ranks of an MPI
+ * job, lhd_parallel.h: every rank runs the same search, rank 0's stop flag stops them all) and
+ * the normal equations solved with LAPACKE; from the baseline (clamped into the bounds) and
+ * starts - 1 points drawn uniformly in the box (deterministic for a seed). The best end point
+ * over the starts wins.
  *
  * Uncertainty at the optimum: covariance (J^T J)^-1 of the weighted residuals (not scaled by
  * the chi-square: the sigmas are taken as the true errors), by an eigen-decomposition; a

@@ -47,6 +47,10 @@ int lhd_parallel_size(void);
 /* Rank 0's `value` on every rank (collective; identity without MPI). */
 int lhd_parallel_agree(int value);
 
+/* 1 on every rank when `flag` is nonzero on any rank, else 0 (collective; without MPI, flag
+ * != 0): for failures one rank alone may meet, such as running out of memory. */
+int lhd_parallel_any(int flag);
+
 /* Rank 0's `bytes` bytes at data copied into data on every rank (collective; no-op without
  * MPI). Errors: LHD_EIO (the MPI call failed). */
 int lhd_parallel_broadcast(void *data, size_t bytes);
@@ -76,10 +80,11 @@ typedef struct {
 /* Run the tasks not skipped and give every rank their records: status[k], values[k *
  * n_values ...] and, when reason is not NULL, reason[k] (a copy of the task's reason text for
  * a failed task, to be freed; NULL for a task that succeeded); the records of skipped tasks
- * and of tasks a stop left out are untouched. Under MPI the tasks go to the ranks in batches of a few per thread,
- * interleaved by index, each batch gathered before the next starts, so a killed job loses at
- * most a batch. Errors: LHD_EINTERRUPTED (stopped), LHD_ENOMEM, LHD_EIO (an MPI call failed);
- * the same on every rank. A failing task is not an error of the call. */
+ * and of tasks a stop left out are untouched. Under MPI the tasks go to the ranks in batches of
+ * a few per thread, interleaved by index, each batch gathered by every rank before the next
+ * starts, so a killed job loses at most a batch. Errors: LHD_EINVAL (NULL spec, task or
+ * outputs), LHD_EINTERRUPTED (stopped), LHD_ENOMEM, LHD_EIO (an MPI call failed); the same on
+ * every rank. A failing task is not an error of the call. */
 int lhd_parallel_map(const lhd_parallel_map_spec *spec, int *status, double *values,
                      char **reason);
 

@@ -5,8 +5,10 @@
  * evaluated in parallel, each once: a design already in the evaluation journal (lhd_journal.h,
  * keyed by the study-input hash and the design's bytes) is taken from it, the others are
  * appended as they finish, so a killed run resumes where it stopped. Results land by design
- * index, so they depend neither on the number of threads nor on the order in which designs
- * finish, and a resumed run gives bit for bit what an uninterrupted one gives.
+ * index, so they depend neither on the number of threads or MPI ranks nor on the order in which
+ * designs finish, and a resumed run gives bit for bit what an uninterrupted one gives. In an MPI
+ * job (lhd_parallel.h) the ranks share the designs; rank 0 alone opens and appends to the
+ * journal and tells the others what it holds, and every rank receives every result.
  *
  * Also the two ways those plans are made from the problem's ranges: points of the unit cube of
  * the scaled ranges (lhd_sampling.h, lhd_sensitivity.h) mapped to physical values, and
@@ -70,7 +72,8 @@ void lhd_plan_from_unit(const lhd_design_problem *problem, const double *unit, s
 int lhd_plan_oat(const lhd_design_problem *problem, size_t points, double *x, lhd_diag *diag);
 
 /* Evaluate the designs plan[n x n_vars] (physical values) over the problem's ensemble with
- * control->threads threads across designs (each design's scenarios on one thread). With a
+ * control->threads threads across designs (each design's scenarios on one thread), and across
+ * the ranks of an MPI job (collective: every rank calls it with the same arguments). With a
  * journal_path, the journal there (created if absent) for inputs study_hash supplies the
  * designs it holds and receives the others as they finish; NULL evaluates every design and
  * journals nothing. A failed design is journaled with its status; when it is taken from the

@@ -119,16 +119,6 @@ static void pack(const record_layout *l, unsigned char *rec, int status, const d
   text[len] = '\0';
 }
 
-/* 1 on every rank when flag is nonzero on any rank. */
-static int any_rank(int flag) {
-  int any = flag;
-  MPI_Request rq;
-  if (MPI_Iallreduce(&flag, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &rq) != MPI_SUCCESS ||
-      wait_quietly(&rq))
-    MPI_Abort(MPI_COMM_WORLD, 1);
-  return any != 0;
-}
-
 static int map_mpi(const lhd_parallel_map_spec *s, int *status, double *values, char **reason) {
   record_layout lay = layout_of(s->n_values);
   int team = s->threads > 0 ? s->threads : omp_get_max_threads(), widest = team;
@@ -142,7 +132,7 @@ static int map_mpi(const lhd_parallel_map_spec *s, int *status, double *values, 
   unsigned char *mine = calloc(per_rank, lay.bytes), *all = calloc(batch, lay.bytes);
   /* every rank takes the same batches: a failure on one rank only is noted and agreed at the
      end, never a reason to leave the loop alone */
-  int out_of_memory = any_rank(!todo || !mine || !all), stopped = 0, io_failed = 0;
+  int out_of_memory = lhd_parallel_any(!todo || !mine || !all), stopped = 0, io_failed = 0;
   for (size_t k = 0; k < s->n && !out_of_memory; k++)
     if (!s->skip || !s->skip[k]) todo[n_todo++] = k;
   for (size_t first = 0; first < n_todo && !out_of_memory && !io_failed; first += batch) {
@@ -177,7 +167,7 @@ static int map_mpi(const lhd_parallel_map_spec *s, int *status, double *values, 
       if (reason && st && !(reason[k] = copy_text(text))) out_of_memory = 1;
       if (g_rank == 0 && s->done) s->done(s->user, k, status[k], v);
     }
-    out_of_memory = any_rank(out_of_memory);
+    out_of_memory = lhd_parallel_any(out_of_memory);
   }
   free(todo);
   free(mine);
@@ -240,6 +230,21 @@ int lhd_parallel_agree(int value) {
   if (g_active && g_size > 1 && broadcast(&value, sizeof value)) MPI_Abort(MPI_COMM_WORLD, 1);
 #endif
   return value;
+}
+
+int lhd_parallel_any(int flag) {
+  flag = flag != 0;
+#ifdef LHD_HAVE_MPI
+  if (g_active && g_size > 1) {
+    int any = flag;
+    MPI_Request rq;
+    if (MPI_Iallreduce(&flag, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &rq) != MPI_SUCCESS ||
+        wait_quietly(&rq))
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    return any;
+  }
+#endif
+  return flag;
 }
 
 int lhd_parallel_broadcast(void *data, size_t bytes) {

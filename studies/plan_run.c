@@ -231,10 +231,11 @@ int lhd_plan_evaluate(const lhd_design_problem *problem, const double *plan, siz
   uint64_t *hashes = calloc(cap, sizeof *hashes);
   unsigned char *todo = calloc(cap, 1), *skip = calloc(cap, 1);
   int *journaled = calloc(cap, sizeof *journaled);
-  status = r.status && r.values && r.reason && hashes && todo && skip && journaled ? LHD_OK
-                                                                                 : LHD_ENOMEM;
-  if (status) goto done;
-  size_t remaining = 0;
+  if (lhd_parallel_any(!r.status || !r.values || !r.reason || !hashes || !todo || !skip ||
+                       !journaled)) {
+    status = LHD_ENOMEM;
+    goto done;
+  }
   for (size_t k = 0; k < n; k++) {
     hashes[k] = lhd_hash_bytes(study_hash, plan + k * nv, nv * sizeof *plan);
     size_t got = 0;
@@ -248,7 +249,6 @@ int lhd_plan_evaluate(const lhd_design_problem *problem, const double *plan, siz
       continue;
     }
     todo[k] = EVALUATE;
-    remaining++;
   }
   /* every rank holds every result, so that the estimators computed from them agree */
   if ((status = lhd_parallel_broadcast(todo, cap)) ||
@@ -256,8 +256,11 @@ int lhd_plan_evaluate(const lhd_design_problem *problem, const double *plan, siz
       (status = lhd_parallel_broadcast(r.values, cap * nval * sizeof *r.values)))
     goto done;
   memcpy(journaled, r.status, cap * sizeof *journaled);
-  remaining = (size_t)lhd_parallel_agree((int)remaining);
-  for (size_t k = 0; k < n; k++) skip[k] = todo[k] == FROM_JOURNAL;
+  size_t remaining = 0;
+  for (size_t k = 0; k < n; k++) {
+    skip[k] = todo[k] == FROM_JOURNAL;
+    remaining += todo[k] == EVALUATE;
+  }
   r.resumed = n - remaining;
   plan_tasks c = {.p = &p, .plan = plan, .todo = todo, .journaled = journaled, .hashes = hashes,
                   .journal = journal, .control = control, .n = n, .n_values = nval,

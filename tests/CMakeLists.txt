@@ -34,6 +34,12 @@ endforeach()
 # (--oversubscribe); root, as in CI, needs Open MPI's consent.
 if(LHD_HAVE_MPI)
   set(LHD_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  if(LHD_SANITIZE)
+    # Open MPI keeps allocations of its plugins until exit, unloaded and so unnamed in the leak
+    # report: no suppression can name them. Memory errors are still checked here; leaks of the
+    # same code paths are checked by the serial tests.
+    string(APPEND LHD_MPI_ENV ";ASAN_OPTIONS=detect_leaks=0")
+  endif()
   add_test(NAME test_parallel_mpi
     COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:test_parallel>)
   set_tests_properties(test_parallel_mpi PROPERTIES TIMEOUT 120
