@@ -57,6 +57,9 @@ for _ in $(seq 1 4000); do
 done
 kill -TERM $pid 2>/dev/null
 wait $pid 2>/dev/null
+# mpirun may exit before its ranks have: wait for them (a resumed run beside a live one would
+# share its journal)
+for _ in $(seq 1 300); do pgrep -f -- "--out $WORK/resumed" >/dev/null || break; sleep 0.1; done
 done_lines=$(($(wc -l < "$WORK/resumed/journal.txt") - 1))
 if [ "$done_lines" -gt 0 ] && [ "$done_lines" -lt 1500 ]; then PASSES=$((PASSES + 1)); else
   echo "FAIL: the kill did not land mid-run ($done_lines of 1500 points journaled)"; FAILS=$((FAILS + 1)); fi
