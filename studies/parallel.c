@@ -12,9 +12,11 @@
 #include <mpi.h>
 #endif
 
-/* Tasks per OpenMP thread of the busiest rank in one batch under MPI: enough that a rank's
- * threads stay busy through a batch, few enough that a killed job loses little. */
-#define TASKS_PER_THREAD 4
+/* Tasks per OpenMP thread of the widest rank in one batch under MPI. The ranks wait for the
+ * slowest at the end of each batch; on two ranks of the 1500-design doe (5 ms a design) 16
+ * made that wait a small part of the batch where 4 did not, and a killed job still loses
+ * under a second of work. */
+#define TASKS_PER_THREAD 16
 
 static int g_rank = 0, g_size = 1, g_active = 0;
 
