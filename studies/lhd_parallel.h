@@ -33,7 +33,8 @@ extern "C" {
  * default becomes the node's processors shared among the node's ranks (at least 1, at most
  * the processors this rank may run on), so that `mpirun -n 2` on two cores does not
  * oversubscribe them. Call once, from main, before any other call of this header.
- * Errors: LHD_EIO (MPI could not be initialized; diag says why). */
+ * Errors: LHD_EIO (MPI could not be initialized; diag says why), LHD_EINVAL (started as one
+ * of several processes of an MPI job by a library built without MPI). */
 int lhd_parallel_init(int *argc, char ***argv, lhd_diag *diag);
 
 /* Leave the MPI job (no-op without one) and return rank 0's `status` on every rank: the exit

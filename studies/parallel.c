@@ -18,7 +18,10 @@
  * under a second of work. */
 #define TASKS_PER_THREAD 16
 
-static int g_rank = 0, g_size = 1, g_active = 0;
+static int g_rank = 0, g_size = 1;
+#ifdef LHD_HAVE_MPI
+static int g_active = 0; /* between MPI_Init_thread and MPI_Finalize */
+#endif
 
 int lhd_parallel_rank(void) { return g_rank; }
 int lhd_parallel_size(void) { return g_size; }
@@ -58,8 +61,6 @@ static int map_local(const lhd_parallel_map_spec *s, int *status, double *values
   return out_of_memory ? LHD_ENOMEM : stopped ? LHD_EINTERRUPTED : LHD_OK;
 }
 
-#ifdef LHD_HAVE_MPI
-
 /* The variables an MPI launcher sets in the processes it starts (Open MPI, MPICH/Hydra and
  * Slurm's PMI, PMIx). A plain run has none and never touches MPI. */
 static int launched_by_mpi(void) {
@@ -68,6 +69,8 @@ static int launched_by_mpi(void) {
     if (getenv(names[i])) return 1;
   return 0;
 }
+
+#ifdef LHD_HAVE_MPI
 
 /* Wait for a request without occupying a core: Open MPI's blocking calls poll at full speed,
  * which on a machine with as many ranks as cores takes the core a rank's own threads need. */
@@ -213,6 +216,14 @@ int lhd_parallel_init(int *argc, char ***argv, lhd_diag *diag) {
 #else
   (void)argc;
   (void)argv;
+  /* copies that cannot share the work would each write the same files */
+  const char *size = getenv("OMPI_COMM_WORLD_SIZE");
+  if (!size) size = getenv("PMI_SIZE");
+  if (launched_by_mpi() && size && atoi(size) > 1) {
+    lhd_diag_set(diag, "this lhdopt was built without MPI: run it without the MPI launcher, or "
+                       "rebuild it with MPI (Debian libopenmpi-dev)");
+    return LHD_EINVAL;
+  }
 #endif
   return LHD_OK;
 }
