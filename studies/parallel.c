@@ -13,9 +13,10 @@
 #endif
 
 /* Tasks per OpenMP thread of the widest rank in one batch under MPI. The ranks wait for the
- * slowest at the end of each batch; on two ranks of the 1500-design doe (5 ms a design) 16
- * made that wait a small part of the batch where 4 did not, and a killed job still loses
- * under a second of work. */
+ * slowest at the end of each batch, a wait of about one task whatever the batch's length, so
+ * longer batches waste a smaller share; with doe designs of 5 ms a batch is 80 ms of work per
+ * thread, and a killed job loses under a second of work. (Not tuned by measurement: the shared
+ * machine's load scattered the times more than the batch size changed them.) */
 #define TASKS_PER_THREAD 16
 
 static int g_rank = 0, g_size = 1;
