@@ -139,6 +139,32 @@ int lhd_simulate_bucket_pulse(const lhd_simulate_bucket *bucket, double g_m_s2,
  * settled weight when add_weight. */
 double lhd_simulate_bucket_force(const lhd_simulate_bucket *bucket, double g_m_s2, double t_s);
 
+/* A declarative applied load: a trapezoid in time that rises linearly from 0 at start_s to its
+ * peak over rise_s, holds, and falls back to 0 over rise_s, ending at start_s + duration_s
+ * (rise_s = 0: a rectangle; its corners are integration breakpoints). Two kinds:
+ *  - a force (body >= 0): peak N along `direction` at `point_m` of `body`, entering as the
+ *    generalized force through lhd_model_point_map (premultiplied by M^-1 like the bucket);
+ *  - the acceleration of the reference frame (body = LHD_SIMULATE_FRAME): peak m/s^2 along
+ *    `direction`; q then describes the motion relative to a frame that accelerates with the
+ *    machine (braking, a shuttle reversal), every body carries the d'Alembert force -m_b a_f at
+ *    its centre of gravity, and the seat-pad output adds the frame's acceleration, so that it
+ *    stays the absolute acceleration an accelerometer reads. */
+#define LHD_SIMULATE_FRAME (-1)
+
+typedef struct {
+  int body;                    /* body the force acts on (index into vehicle->bodies), or
+                                  LHD_SIMULATE_FRAME */
+  double point_m[3];           /* point of application, vehicle frame, m (unused for a frame) */
+  double direction[3];         /* direction, vehicle frame (normalised on use), non-zero */
+  double peak;                 /* peak force N (a force) or acceleration m/s^2 (the frame) */
+  double start_s;              /* start, s (any time of the run) */
+  double duration_s;           /* > 0, s */
+  double rise_s;               /* linear rise and fall time, s, 0 <= rise_s <= duration_s / 2 */
+} lhd_simulate_pulse;
+
+/* The pulse's time shape at t_s, 0..1. */
+double lhd_simulate_pulse_shape(const lhd_simulate_pulse *pulse, double t_s);
+
 /* One output sample (valid during the callback only). */
 typedef struct {
   double t_s;
@@ -179,6 +205,20 @@ typedef struct {
                                   1), e.g. a scenario's; read at lhd_simulate_create */
   const double *q0;            /* [n] initial DOFs at t = -warmup (NULL: static equilibrium) */
   const double *qdot0;         /* [n] initial velocities (NULL: 0) */
+  const double *s0;            /* [n_series] initial series deflections, m or rad (NULL: 0, the
+                                  relaxed branches of a run from rest); read at run */
+  double *end_state;           /* [2 n + n_series] when non-NULL: q, q', s at t = samples / rate
+                                  (one output interval after the last sample), where a
+                                  following run continues; written by lhd_simulate_run */
+  const lhd_simulate_pulse *pulses; /* [n_pulses] applied force and frame pulses (copied) */
+  size_t n_pulses;
+  const double *breakpoints_s; /* [n_breakpoints] extra integration breakpoints, s (copied): the
+                                  integrator restarts there (kinks of the inputs, e.g. the edges
+                                  of a road obstacle) */
+  size_t n_breakpoints;
+  bool standing;               /* speed_m_s = 0 is a standing machine: the slip dampers are
+                                  rigid (relaxation rate 0, the exact limit v -> 0) instead of
+                                  an error */
   double rtol;                 /* 0 = LHD_SIMULATE_RTOL_DEFAULT */
   double atol;                 /* 0 = LHD_SIMULATE_ATOL_DEFAULT */
   long max_steps;              /* 0 = LHD_SIMULATE_MAX_STEPS_DEFAULT */

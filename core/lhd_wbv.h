@@ -109,6 +109,13 @@ int lhd_wbv_axis_feed(lhd_wbv_axis *axis, const double *accel_m_s2, size_t n);
  * Errors: LHD_EINVAL (NULL, no samples yet). */
 int lhd_wbv_axis_metrics_get(const lhd_wbv_axis *axis, lhd_wbv_axis_metrics *out);
 
+/* Start the metrics afresh (samples, sums, peak, MTVV maximum) while the weighting filter and
+ * the MTVV running window go on: the metrics read next are those of the samples fed from now
+ * on, as parts of one continuous record (a working cycle's phases: the filter is not restarted
+ * at a phase boundary, and an MTVV window that straddles the boundary counts for the later
+ * part). NULL is a no-op. */
+void lhd_wbv_axis_restart_metrics(lhd_wbv_axis *axis);
+
 /* The metrics of one axis over several pieces of one record (a log split at its gaps), each
  * evaluated on its own: durations and samples add, means and r.m.s. values are time-weighted
  * (sqrt(sum a_i^2 T_i / sum T_i)), VDV = (sum VDV_i^4)^(1/4), peak and MTVV are the largest

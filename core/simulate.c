@@ -76,6 +76,14 @@ typedef struct {
   double scale;   /* the config's multiplier of the vehicle's r.m.s. */
 } opforce;
 
+/* An applied pulse with its q'' per unit peak (M^-1 times the generalized force) and, for the
+ * frame's acceleration, what it adds to the seat-pad output per unit peak. */
+typedef struct {
+  lhd_simulate_pulse p;
+  double *g;             /* [n] */
+  double seat_add[3];    /* seat-pad x, y, z per unit peak (0 for a force) */
+} pulse;
+
 struct lhd_simulate {
   size_t n, N;              /* DOFs, states 2n + ns */
   size_t np;                /* road contacts */
@@ -102,6 +110,10 @@ struct lhd_simulate {
   double force_period;      /* T, s */
   double force_f_max;       /* Hz */
   double *ABf;              /* [n x nf] M^-1 Bf */
+  pulse *pulses;            /* [n_pulses] */
+  size_t n_pulses;
+  double *extra_bp;         /* [n_extra_bp] the config's breakpoints */
+  size_t n_extra_bp;
   size_t n_roots;
   /* scratch */
   double *u, *ud;           /* [np] */
@@ -139,6 +151,15 @@ double lhd_simulate_bucket_force(const lhd_simulate_bucket *b, double g, double 
     if (b->add_weight) f += b->mass_kg * g * fmin(x, 1.0);
   }
   return f;
+}
+
+double lhd_simulate_pulse_shape(const lhd_simulate_pulse *p, double t) {
+  if (!p) return 0.0;
+  double x = t - p->start_s, d = p->duration_s, r = p->rise_s;
+  if (!(x > 0.0) || !(x < d)) return 0.0;
+  if (r > 0.0 && x < r) return x / r;
+  if (r > 0.0 && x > d - r) return (d - x) / r;
+  return 1.0;
 }
 
 /* ---------------------------------------------------------------- model evaluation */
@@ -256,6 +277,12 @@ static void accel(lhd_simulate *s, double t, const double *y, double *a) {
     double f = lhd_simulate_bucket_force(&s->bucket, s->gravity, t);
     if (f != 0.0)
       for (size_t i = 0; i < n; i++) a[i] += s->bvec[i] * f;
+  }
+  for (size_t e = 0; e < s->n_pulses; e++) {
+    const pulse *pl = &s->pulses[e];
+    double f = pl->p.peak * lhd_simulate_pulse_shape(&pl->p, t);
+    if (f != 0.0)
+      for (size_t i = 0; i < n; i++) a[i] += pl->g[i] * f;
   }
   force_inputs(s, t);
   for (size_t k = 0; s->forces_on && k < s->nf; k++) {
@@ -577,6 +604,10 @@ void lhd_simulate_destroy(lhd_simulate *s) {
     for (size_t i = 0; i < s->nf; i++) free(s->op[i].grid);
   free(s->op);
   free(s->ABf);
+  if (s->pulses)
+    for (size_t e = 0; e < s->n_pulses; e++) free(s->pulses[e].g);
+  free(s->pulses);
+  free(s->extra_bp);
   free(s->force);
   free(s->u);
   free(s->ud);
@@ -679,12 +710,13 @@ static int validate(const lhd_vehicle *veh, const lhd_model *m, const lhd_simula
     const char *name = br->connection >= 0 && (size_t)br->connection < veh->n_connections
                            ? veh->connections[br->connection].name
                            : "?";
-    if (br->c_speed > 0.0 && !(c->speed_m_s > 0.0)) {
+    if (br->c_speed > 0.0 && !(c->speed_m_s > 0.0) && !c->standing) {
       lhd_diag_set(diag, "series branch %s %s: its slip damper c_speed / v needs the "
                   "speed (config speed_m_s > 0)", name, lhd_dof_name(br->direction));
       return LHD_EINVAL;
     }
     double cm = br->c + (br->c_speed > 0.0 ? br->c_speed / c->speed_m_s : 0.0);
+    if (br->c_speed > 0.0 && c->standing && c->speed_m_s == 0.0) cm = 1.0; /* locked */
     if (!(br->k > 0.0) || !(cm > 0.0) || !isfinite(br->k + cm) || br->c < 0.0 ||
         br->c_speed < 0.0) {
       lhd_diag_set(diag, "series branch %s %s: needs k > 0 and a damper c + c_speed / v "
@@ -720,6 +752,27 @@ static int validate(const lhd_vehicle *veh, const lhd_model *m, const lhd_simula
       }
     }
   }
+  if ((c->n_pulses && !c->pulses) || (c->n_breakpoints && !c->breakpoints_s)) return LHD_EINVAL;
+  for (size_t e = 0; e < c->n_pulses; e++) {
+    const lhd_simulate_pulse *p = &c->pulses[e];
+    double dn = sqrt(p->direction[0] * p->direction[0] + p->direction[1] * p->direction[1] +
+                     p->direction[2] * p->direction[2]);
+    if ((p->body != LHD_SIMULATE_FRAME && (p->body < 0 || (size_t)p->body >= veh->n_bodies)) ||
+        !(dn > 0.0) || !isfinite(dn) || !isfinite(p->peak) || !isfinite(p->start_s) ||
+        !(p->duration_s > 0.0) || !isfinite(p->duration_s) || !(p->rise_s >= 0.0) ||
+        !(p->rise_s <= 0.5 * p->duration_s) ||
+        !isfinite(p->point_m[0] + p->point_m[1] + p->point_m[2])) {
+      lhd_diag_set(diag, "pulse %zu: needs a body in range (or the frame), a non-zero "
+                   "direction, a finite peak and start, duration > 0 and 0 <= rise <= "
+                   "duration / 2", e);
+      return LHD_EINVAL;
+    }
+  }
+  for (size_t e = 0; e < c->n_breakpoints; e++)
+    if (!isfinite(c->breakpoints_s[e])) {
+      lhd_diag_set(diag, "breakpoint %zu is not finite", e);
+      return LHD_EINVAL;
+    }
   const lhd_simulate_bucket *b = c->bucket;
   if (b && b->passes > 0) {
     if (b->body < 0 || (size_t)b->body >= veh->n_bodies) {
@@ -738,6 +791,41 @@ static int validate(const lhd_vehicle *veh, const lhd_model *m, const lhd_simula
     }
   }
   return LHD_OK;
+}
+
+/* The generalized force of every pulse per unit peak into its g (M^-1 applied later): a force's
+ * R^T u through the point map; the frame's d'Alembert load -sum_b m_b R_b^T u at the bodies'
+ * centres of gravity (bodies without DOFs in the model carry none). */
+static int pulses_generalize(lhd_simulate *s, const lhd_model *m, lhd_diag *diag) {
+  size_t n = s->n;
+  if (!s->n_pulses) return LHD_OK;
+  double *r = malloc(3 * n * sizeof *r);
+  if (!r) return LHD_ENOMEM;
+  int status = LHD_OK;
+  for (size_t e = 0; e < s->n_pulses && !status; e++) {
+    pulse *pl = &s->pulses[e];
+    const double *d = pl->p.direction;
+    double dn = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), u[3] = {d[0] / dn, d[1] / dn,
+                                                                        d[2] / dn};
+    if (pl->p.body != LHD_SIMULATE_FRAME) {
+      if (lhd_model_point_map(m, pl->p.body, pl->p.point_m, r)) {
+        lhd_diag_set(diag, "pulse %zu: body %d has no active DOFs in the model", e, pl->p.body);
+        status = LHD_EINVAL;
+        break;
+      }
+      for (size_t j = 0; j < n; j++)
+        pl->g[j] = r[3 * j] * u[0] + r[1 + 3 * j] * u[1] + r[2 + 3 * j] * u[2];
+      continue;
+    }
+    for (size_t b = 0; b < m->n_bodies; b++) {
+      if (lhd_model_point_map(m, (int)b, m->bodies[b].cg_m, r)) continue;
+      double mb = m->bodies[b].mass_kg;
+      for (size_t j = 0; j < n; j++)
+        pl->g[j] -= mb * (r[3 * j] * u[0] + r[1 + 3 * j] * u[1] + r[2 + 3 * j] * u[2]);
+    }
+  }
+  free(r);
+  return status;
 }
 
 int lhd_simulate_create(const lhd_vehicle *veh, const lhd_model *m,
@@ -774,6 +862,8 @@ int lhd_simulate_create(const lhd_vehicle *veh, const lhd_model *m,
   s->cfg.end_stops = NULL;
   s->cfg.friction = NULL;
   s->cfg.bucket = NULL;
+  s->cfg.pulses = NULL;
+  s->cfg.breakpoints_s = NULL;
   if (cfg->bucket && cfg->bucket->passes > 0) {
     s->bucket = *cfg->bucket;
     s->has_bucket = 1;
@@ -801,7 +891,17 @@ int lhd_simulate_create(const lhd_vehicle *veh, const lhd_model *m,
   s->op = calloc(nf ? nf : 1, sizeof *s->op);
   s->ABf = calloc(n * (nf ? nf : 1), sizeof *s->ABf);
   s->force = calloc(nf ? nf : 1, sizeof *s->force);
+  s->pulses = calloc(cfg->n_pulses ? cfg->n_pulses : 1, sizeof *s->pulses);
+  s->extra_bp = malloc((cfg->n_breakpoints ? cfg->n_breakpoints : 1) * sizeof *s->extra_bp);
   double *chol = malloc(n * n * sizeof *chol);
+  if (!s->pulses || !s->extra_bp) goto fail;
+  s->n_pulses = cfg->n_pulses;
+  for (size_t e = 0; e < s->n_pulses; e++) {
+    s->pulses[e].p = cfg->pulses[e];
+    if (!(s->pulses[e].g = calloc(n, sizeof(double)))) goto fail;
+  }
+  s->n_extra_bp = cfg->n_breakpoints;
+  if (s->n_extra_bp) memcpy(s->extra_bp, cfg->breakpoints_s, s->n_extra_bp * sizeof *s->extra_bp);
   if (!s->AK || !s->AC || !s->ABk || !s->ABc || !s->seat || !s->bvec || !s->ch || !s->tyres ||
       !s->stops || !s->fric || !s->u || !s->ud || !s->acc || !s->travel || !s->stop_force ||
       !s->tyre_load || !s->jbase || !s->br || !s->op || !s->ABf || !s->force || !chol)
@@ -819,7 +919,10 @@ int lhd_simulate_create(const lhd_vehicle *veh, const lhd_model *m,
     int p = contact_of(m, (size_t)in->connection);
     b->tyre = p >= 0 ? (size_t)p : NO_CHANNEL;
     b->k = in->k;
-    b->relax = in->k / (in->c + (in->c_speed > 0.0 ? in->c_speed / cfg->speed_m_s : 0.0));
+    /* standing (speed 0): the slip damper c_speed / v is rigid, the branch does not relax */
+    b->relax = in->c_speed > 0.0 && cfg->speed_m_s == 0.0
+                   ? 0.0
+                   : in->k / (in->c + (in->c_speed > 0.0 ? in->c_speed / cfg->speed_m_s : 0.0));
   }
   for (size_t k = 0; k < nf; k++) {
     s->op[k].scale = cfg->force_scale ? cfg->force_scale[k] : 1.0;
@@ -889,6 +992,7 @@ int lhd_simulate_create(const lhd_vehicle *veh, const lhd_model *m,
     for (size_t j = 0; j < n; j++) s->bvec[j] = -r[2 + 3 * j];
     free(r);
   }
+  if ((status = pulses_generalize(s, m, diag)) != LHD_OK) goto fail;
   lapack_int ln = (lapack_int)n;
   status = LHD_ELAPACK;
   if (LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'U', ln, chol, ln) ||
@@ -905,6 +1009,16 @@ int lhd_simulate_create(const lhd_vehicle *veh, const lhd_model *m,
     if (LAPACKE_dpotrs(LAPACK_COL_MAJOR, 'U', ln, 1, chol, ln, s->ch[i].g, ln)) goto fail;
   for (size_t k = 0; k < ns; k++)
     if (LAPACKE_dpotrs(LAPACK_COL_MAJOR, 'U', ln, 1, chol, ln, s->br[k].g, ln)) goto fail;
+  for (size_t e = 0; e < s->n_pulses; e++) {
+    pulse *pl = &s->pulses[e];
+    if (LAPACKE_dpotrs(LAPACK_COL_MAJOR, 'U', ln, 1, chol, ln, pl->g, ln)) goto fail;
+    if (pl->p.body == LHD_SIMULATE_FRAME)
+      for (int a = 0; a < 3; a++) {
+        double sum = 0.0;
+        for (size_t j = 0; j < n; j++) sum += s->seat[(size_t)a + 3 * j] * pl->g[j];
+        pl->seat_add[a] = -sum; /* g is -e (the d'Alembert load): the frame adds +seat e */
+      }
+  }
   /* constant Jacobian part: the branches' force columns depend on lift-off (jacobian()) */
   size_t N = s->N;
   for (size_t j = 0; j < n; j++) {
@@ -980,7 +1094,7 @@ static void update_modes(lhd_simulate *s, double t, const double *y, const int *
       tyre *ty = &s->tyres[p];
       double f = tyre_force(s, p, y);
       int lifted = found && found[r] ? found[r] < 0 : f < 0.0;
-      if (lifted && !ty->lifted && t >= 0.0) res->lift_offs++;
+      if (lifted && !ty->lifted && t >= 0.0 && found) res->lift_offs++;
       ty->lifted = lifted;
     }
   for (size_t e = 0; e < s->n_stops; e++) {
@@ -1000,6 +1114,11 @@ static void update_modes(lhd_simulate *s, double t, const double *y, const int *
       st->mode[side] = mode;
     }
   }
+}
+
+static int compare_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
 }
 
 /* Add the integrator counters since the last (re)initialisation to the result. */
@@ -1039,6 +1158,10 @@ static int emit(lhd_simulate *s, run_state *r, double t, const double *y,
   for (int a = 0; a < 3; a++) {
     double sum = 0.0;
     for (size_t j = 0; j < s->n; j++) sum += s->seat[(size_t)a + 3 * j] * s->acc[j];
+    for (size_t e = 0; e < s->n_pulses; e++)
+      if (s->pulses[e].p.body == LHD_SIMULATE_FRAME)
+        sum += s->pulses[e].seat_add[a] * s->pulses[e].p.peak *
+               lhd_simulate_pulse_shape(&s->pulses[e].p, t);
     smp.acc_m_s2[a] = sum;
     if (!isfinite(sum)) {
       lhd_diag_set(&res->diag, "non-finite seat acceleration at t = %.9g s",
@@ -1097,9 +1220,12 @@ int lhd_simulate_run(lhd_simulate *s, lhd_simulate_result *res) {
   size_t n = s->n, N = s->N;
   double rate = s->cfg.rate_hz;
   size_t K = (size_t)floor(s->cfg.duration_s * rate + 1e-9);
-  double t_last = (double)(K - 1) / rate, t0 = -s->cfg.warmup_s;
-  /* breakpoints: bucket pulse starts and ends */
-  size_t nbp = s->has_bucket ? 2 * s->bucket.passes : 0, bp = 0;
+  /* with an end state asked for, the run goes on one interval past the last sample */
+  size_t targets = K + (s->cfg.end_state ? 1 : 0);
+  double t_last = (double)(targets - 1) / rate, t0 = -s->cfg.warmup_s;
+  /* breakpoints: bucket pulse starts and ends, the pulses' corners, the config's */
+  size_t nbp = (s->has_bucket ? 2 * s->bucket.passes : 0) + 4 * s->n_pulses + s->n_extra_bp;
+  size_t bp = 0;
   run_state r;
   memset(&r, 0, sizeof r);
   int status = LHD_ENOMEM;
@@ -1107,9 +1233,22 @@ int lhd_simulate_run(lhd_simulate *s, lhd_simulate_result *res) {
   r.feed = malloc(3 * FEED_BLOCK * sizeof *r.feed);
   r.rootsfound = calloc(s->n_roots ? s->n_roots : 1, sizeof *r.rootsfound);
   if (!bpt || !r.feed || !r.rootsfound) goto done;
-  for (size_t i = 0; i < s->bucket.passes && nbp; i++) {
-    bpt[2 * i] = s->bucket.first_s + (double)i * s->bucket.interval_s;
-    bpt[2 * i + 1] = bpt[2 * i] + s->bucket.contact_time_s;
+  size_t nb = 0;
+  for (size_t i = 0; i < s->bucket.passes && s->has_bucket; i++) {
+    bpt[nb] = s->bucket.first_s + (double)i * s->bucket.interval_s;
+    bpt[nb + 1] = bpt[nb] + s->bucket.contact_time_s;
+    nb += 2;
+  }
+  if (nb < nbp) { /* the bucket's are in order; the others are sorted in */
+    for (size_t e = 0; e < s->n_pulses; e++) {
+      const lhd_simulate_pulse *p = &s->pulses[e].p;
+      bpt[nb++] = p->start_s;
+      bpt[nb++] = p->start_s + p->rise_s;
+      bpt[nb++] = p->start_s + p->duration_s - p->rise_s;
+      bpt[nb++] = p->start_s + p->duration_s;
+    }
+    for (size_t e = 0; e < s->n_extra_bp; e++) bpt[nb++] = s->extra_bp[e];
+    qsort(bpt, nbp, sizeof *bpt, compare_double);
   }
   while (bp < nbp && bpt[bp] <= t0) bp++;
   for (int a = 0; a < LHD_WBV_AXES; a++) {
@@ -1128,7 +1267,8 @@ int lhd_simulate_run(lhd_simulate *s, lhd_simulate_result *res) {
     y[i] = s->cfg.q0 ? s->cfg.q0[i] : 0.0;
     y[n + i] = s->cfg.qdot0 ? s->cfg.qdot0[i] : 0.0;
   }
-  for (size_t m = 0; m < s->ns; m++) y[2 * n + m] = 0.0; /* relaxed: no static load */
+  for (size_t m = 0; m < s->ns; m++) /* relaxed (no static load) unless continuing */
+    y[2 * n + m] = s->cfg.s0 ? s->cfg.s0[m] : 0.0;
   update_modes(s, t0, y, NULL, res);
   N_Vector atol = N_VClone(r.y);
   if (!atol) goto done;
@@ -1158,9 +1298,13 @@ int lhd_simulate_run(lhd_simulate *s, lhd_simulate_result *res) {
   double t = t0, cur_stop = t_last;
   size_t k = 0, events_here = 0, progress_every = (size_t)fmax(1.0, rate / 2.0);
   int need_stop = 1;
-  while (k < K) {
+  while (k < targets) {
     double tk = (double)k / rate;
     if (fabs(tk - t) <= 1e-12 * fmax(1.0, fabs(t))) {
+      if (k == K) { /* the end state's time, not a sample */
+        memcpy(s->cfg.end_state, y, N * sizeof *y);
+        break;
+      }
       if ((status = emit(s, &r, tk, y, res)) != LHD_OK) goto done;
       k++;
       events_here = 0;

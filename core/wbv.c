@@ -24,6 +24,7 @@ struct lhd_wbv_axis {
   size_t pos;          /* next ring slot */
   double run;          /* sum of ring */
   double max_ms;       /* max running mean square over full windows */
+  size_t total;        /* samples fed since creation (the running window's fill) */
   double block[BLOCK]; /* scratch for the weighted signal */
 };
 
@@ -81,7 +82,7 @@ static void accumulate(lhd_wbv_axis *a, const double *x, const double *w, size_t
       for (size_t j = 0; j < a->window; j++) s += a->ring[j];
       a->run = s;
     }
-    if (a->n + i + 1 >= a->window) {
+    if (a->total + i + 1 >= a->window) {
       double ms = a->run > 0.0 ? a->run / (double)a->window : 0.0;
       if (ms > a->max_ms) a->max_ms = ms;
     }
@@ -92,6 +93,15 @@ static void accumulate(lhd_wbv_axis *a, const double *x, const double *w, size_t
   a->sum_w4 = sw4;
   a->peak = peak;
   a->n += m;
+  a->total += m;
+}
+
+void lhd_wbv_axis_restart_metrics(lhd_wbv_axis *axis) {
+  if (!axis) return;
+  axis->n = 0;
+  axis->sum_x = axis->sum_x2 = axis->sum_w2 = axis->sum_w4 = 0.0;
+  axis->peak = 0.0;
+  axis->max_ms = 0.0;
 }
 
 int lhd_wbv_axis_feed(lhd_wbv_axis *axis, const double *accel_m_s2, size_t n) {
@@ -139,7 +149,7 @@ int lhd_wbv_axis_metrics_get(const lhd_wbv_axis *axis, lhd_wbv_axis_metrics *out
   m.weighted_rms_m_s2 = sqrt(axis->sum_w2 / n);
   m.peak_m_s2 = axis->peak;
   m.vdv_m_s175 = pow(axis->sum_w4 / axis->rate_hz, 0.25);
-  m.mtvv_m_s2 = axis->n >= axis->window ? sqrt(axis->max_ms) : NAN;
+  m.mtvv_m_s2 = axis->total >= axis->window ? sqrt(axis->max_ms) : NAN;
   set_ratios(&m);
   *out = m;
   return LHD_OK;

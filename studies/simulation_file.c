@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "lhd_error.h"
+#include "study_parsers_impl.h"
 #include "yaml_reader_impl.h"
 
 void lhd_simulation_file_free(lhd_simulation_spec *spec) {
@@ -122,7 +123,7 @@ static int parse_friction(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lh
   return status;
 }
 
-static int parse_bucket(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lhd_vehicle *veh,
+int lhd_simulation_parse_bucket(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lhd_vehicle *veh,
                         lhd_simulation_spec *sp) {
   static const char *const keys[] = {"body", "point", "mass_per_pass", "drop_height",
                                      "contact_time", "passes", "first", "interval",
@@ -329,7 +330,7 @@ int lhd_simulation_file_load(const char *path, const lhd_vehicle *veh, lhd_simul
       if (!status) sp.friction = items;
     }
     if (!status) status = lhd_yaml_child(&r, &sim, "bucket", false, &v);
-    if (!status && v.node) status = parse_bucket(&r, &v, veh, &sp);
+    if (!status && v.node) status = lhd_simulation_parse_bucket(&r, &v, veh, &sp);
   }
   if (!status && !stops_given) {
     /* default: every non-road connection with a stroke gets stops along z */

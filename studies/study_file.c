@@ -9,6 +9,7 @@
 
 #include "lhd_error.h"
 #include "lhd_vehicle_file.h"
+#include "study_parsers_impl.h"
 #include "yaml_reader_impl.h"
 
 /* Scenario speeds are refused above this (km/h). */
@@ -27,7 +28,7 @@ void lhd_study_free(lhd_study *study) {
 
 /* The road-model keys shared by a road and the ensemble's road_model: n_min, coherence,
  * coherence_cutoff (each optional, leaving *road's value when absent). */
-static int parse_road_model(lhd_yaml_reader *r, const lhd_yaml_cursor *c, lhd_road *road) {
+int lhd_study_parse_road_model(lhd_yaml_reader *r, const lhd_yaml_cursor *c, lhd_road *road) {
   lhd_yaml_cursor coh, cut, nmin;
   int status = lhd_yaml_child(r, c, "n_min", false, &nmin);
   if (!status && nmin.node) {
@@ -68,7 +69,7 @@ static int set_road_class(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const ch
 }
 
 /* Road: a class letter A-H, or {class | gd_n0, waviness, n_min, coherence, coherence_cutoff}. */
-static int parse_road(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lhd_road *defaults,
+int lhd_study_parse_road(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lhd_road *defaults,
                       lhd_road *road, char label[32]) {
   char name[8];
   if (lhd_yaml_is_scalar(c)) {
@@ -99,14 +100,14 @@ static int parse_road(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lhd_ro
     lhd_yaml_child(r, c, "waviness", true, &w);
     status = lhd_yaml_error(r, &w, "waviness must be in (0, 6], found %g", road->waviness);
   }
-  if (!status) status = parse_road_model(r, c, road);
+  if (!status) status = lhd_study_parse_road_model(r, c, road);
   return status;
 }
 
 /* A scenario's `operating_forces: {NAME: multiplier, ...}`: each named operating force of the
  * vehicle has its r.m.s. scaled in this scenario (e.g. 0 to switch bucket forces off while
  * hauling); unnamed forces keep 1. */
-static int parse_force_scales(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lhd_vehicle *veh,
+int lhd_study_parse_force_scales(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lhd_vehicle *veh,
                               double *scale) {
   for (size_t i = 0; i < LHD_OPERATING_FORCES_MAX; i++) scale[i] = 1.0;
   lhd_yaml_cursor map;
@@ -142,7 +143,7 @@ static int parse_scenario(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lh
     else sc->load_case = (size_t)idx;
   }
   if (!status) status = lhd_yaml_child(r, c, "road", true, &v);
-  if (!status) status = parse_road(r, &v, defaults, &sc->road, label);
+  if (!status) status = lhd_study_parse_road(r, &v, defaults, &sc->road, label);
   double kmh = 0.0;
   if (!status) status = lhd_yaml_child(r, c, "speed_kmh", true, &v);
   if (!status) status = lhd_yaml_positive(r, &v, &kmh);
@@ -154,7 +155,7 @@ static int parse_scenario(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lh
   if (!status) status = lhd_yaml_child(r, c, "hours", true, &v);
   if (!status) status = lhd_yaml_positive(r, &v, &sc->hours);
   if (!status && sc->hours > 24.0) status = lhd_yaml_error(r, &v, "more than 24 hours a day");
-  if (!status) status = parse_force_scales(r, c, veh, sc->force_scale);
+  if (!status) status = lhd_study_parse_force_scales(r, c, veh, sc->force_scale);
   if (!status) status = lhd_yaml_child(r, c, "seat_isolators", false, &v);
   if (!status && v.node) {
     char state[16];
@@ -262,7 +263,7 @@ int lhd_study_file_load(const char *path, lhd_study *out, lhd_diag *diag) {
   static const char *const keys[] = {"name", "description", "vehicle", "ensemble", "source",
                                      "design", "constraints", "objectives", "optimizer", "doe",
                                      "sensitivity", "retrofit", "simulation", "operators",
-                                     "operator_objective", "calibration", NULL};
+                                     "operator_objective", "calibration", "cycles", NULL};
   static const char *const ensemble_keys[] = {"scenarios", "road_model", NULL};
   static const char *const model_keys[] = {"n_min", "coherence", "coherence_cutoff", NULL};
   lhd_yaml_reader r;
@@ -308,7 +309,7 @@ int lhd_study_file_load(const char *path, lhd_study *out, lhd_diag *diag) {
   if (!status) status = lhd_yaml_child(&r, &ens, "road_model", false, &v);
   if (!status && v.node) {
     status = lhd_yaml_expect_mapping(&r, &v, model_keys);
-    if (!status) status = parse_road_model(&r, &v, &defaults);
+    if (!status) status = lhd_study_parse_road_model(&r, &v, &defaults);
   }
   size_t n = 0;
   if (!status) status = lhd_yaml_child(&r, &ens, "scenarios", true, &list);

@@ -9,6 +9,7 @@
 
 #include "cli_report.h"
 #include "cli_util.h"
+#include "cmd_simulate_cycle.h"
 #include "commands.h"
 #include "lhd_atomic_file.h"
 #include "lhd_csv.h"
@@ -28,6 +29,7 @@
 
 static const char usage_text[] =
     "usage: lhdopt simulate STUDY.yaml --scenario NAME [--duration S] [--seed N] [--out DIR]\n"
+    "       lhdopt simulate STUDY.yaml --cycle NAME [--seed N] [--out DIR] [person options]\n"
     "                       [--set NAME=VALUE ...] [--report]\n"
     "                       [--sex male|female] [--start-age Y] [--years N] [--days-per-year D]\n\n"
     "Time-domain simulation (SUNDIALS CVODE, BDF) of one scenario of the study: the vehicle in\n"
@@ -42,7 +44,8 @@ static const char usage_text[] =
     "spinal acceleration dose Dz of the seat z acceleration, its daily dose Dzd over the\n"
     "scenario's hours, the daily compressive stress Sd, R and the probability of lumbar injury\n"
     "(Annex C) for the person below.\n\n"
-    "  --scenario NAME  the scenario to run (required)\n"
+    "  --scenario NAME  the scenario to run (required), or a cycle of the study's cycles:\n"
+    "  --cycle NAME     a working cycle (its phases back to back; DIR gets also phases.csv)\n"
     "  --duration S     simulated time, s (default: simulation.duration, else 60)\n"
     "  --set N=V        set the vehicle's named parameter N to V first (seat.kz=6000; repeatable)\n"
     "  --seed N         road and operating-force seed, 0 <= N <= 2^53 (default:\n"
@@ -65,6 +68,7 @@ static const char *const axis_names[LHD_WBV_AXES] = {"x", "y", "z"};
 
 typedef struct {
   const char *study_path, *scenario, *out_dir;
+  int cycle;           /* --cycle: the name is a cycle's */
   double duration_s;   /* 0: from the file */
   int seed_given;
   uint64_t seed;
@@ -100,6 +104,9 @@ static int parse_args(int argc, char **argv, options *o) {
       return LHD_EXIT_OK;
     } else if ((value = cli_option(argc, argv, &i, "--scenario", &missing))) {
       o->scenario = value;
+    } else if ((value = cli_option(argc, argv, &i, "--cycle", &missing))) {
+      o->scenario = value;
+      o->cycle = 1;
     } else if ((value = cli_option(argc, argv, &i, "--out", &missing))) {
       o->out_dir = value;
     } else if ((value = cli_option(argc, argv, &i, "--duration", &missing))) {
@@ -122,6 +129,8 @@ static int parse_args(int argc, char **argv, options *o) {
   }
   if (!o->study_path) return usage("%s", "missing STUDY.yaml");
   if (!o->scenario) return usage("%s", "missing --scenario NAME");
+  if (o->cycle && o->duration_s > 0.0)
+    return usage("%s", "--duration does not apply to a cycle (its phases give the durations)");
   return -1;
 }
 
@@ -391,6 +400,18 @@ int lhd_cmd_simulate(int argc, char **argv) {
   if (report && !o.out_dir) {
     cli_error("simulate: --report needs --out DIR\nsee 'lhdopt simulate --help'");
     return LHD_EXIT_USAGE;
+  }
+  char resolved[4096];
+  if (o.cycle || cli_study_has_cycle(cli_resolve_input(o.study_path, resolved, sizeof resolved),
+                                     o.scenario)) {
+    if (report || o.duration_s > 0.0) {
+      cli_error("simulate: %s does not apply to a cycle\nsee 'lhdopt simulate --help'",
+                report ? "--report" : "--duration");
+      return LHD_EXIT_USAGE;
+    }
+    cycle_cli_options co = {o.study_path, o.scenario, o.out_dir, o.seed_given, o.seed,
+                            &o.settings, o.person};
+    return cli_simulate_cycle(&co);
   }
   run r;
   memset(&r, 0, sizeof r);

@@ -1,0 +1,29 @@
+/* cmd_simulate_cycle.h - `lhdopt simulate STUDY --scenario CYCLE` (or --cycle CYCLE): a whole
+ * working cycle of the study's `cycles:` section (docs/simulation.md, "Cycles"). */
+#ifndef LHD_CMD_SIMULATE_CYCLE_H
+#define LHD_CMD_SIMULATE_CYCLE_H
+
+#include <stdint.h>
+
+#include "cli_util.h"
+#include "lhd_iso2631_5.h"
+
+typedef struct {
+  const char *study_path;      /* as given (bundled names resolved here) */
+  const char *cycle;           /* the cycle's name */
+  const char *out_dir;         /* NULL: summary only */
+  int seed_given;
+  uint64_t seed;
+  const cli_settings *settings; /* --set NAME=VALUE */
+  lhd_iso2631_5_person person;
+} cycle_cli_options;
+
+/* Whether study file `path` (resolved) has a cycle called `name`: 1 yes, 0 no (or the file does
+ * not parse; the scenario path then reports the problem). */
+int cli_study_has_cycle(const char *path, const char *name);
+
+/* Run the cycle and write DIR/timeseries.csv, phases.csv and metrics.json atomically; print the
+ * summary. Returns the exit status; prints its own errors. */
+int cli_simulate_cycle(const cycle_cli_options *options);
+
+#endif
