@@ -402,8 +402,10 @@ int lhd_cmd_simulate(int argc, char **argv) {
     return LHD_EXIT_USAGE;
   }
   char resolved[4096];
-  if (o.cycle || cli_study_has_cycle(cli_resolve_input(o.study_path, resolved, sizeof resolved),
-                                     o.scenario)) {
+  int is_cycle =
+      cli_study_has_cycle(cli_resolve_input(o.study_path, resolved, sizeof resolved), o.scenario);
+  if (is_cycle < 0) return LHD_EXIT_FAILURE;
+  if (o.cycle || is_cycle) {
     if (report || o.duration_s > 0.0) {
       cli_error("simulate: %s does not apply to a cycle\nsee 'lhdopt simulate --help'",
                 report ? "--report" : "--duration");

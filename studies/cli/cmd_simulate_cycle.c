@@ -38,12 +38,15 @@ typedef struct {
 int cli_study_has_cycle(const char *path, const char *name) {
   lhd_study study;
   lhd_cycle_set set;
-  lhd_diag why;
+  lhd_diag why = {0};
   int found = 0;
   if (!lhd_study_file_load(path, &study, &why)) {
     if (!lhd_cycle_file_load(path, &study, &set, &why)) {
       found = lhd_cycle_find(&set, name) != NULL;
       lhd_cycle_set_free(&set);
+    } else {
+      cli_error("%s", why.text);
+      found = -1;
     }
     lhd_study_free(&study);
   }
@@ -158,7 +161,6 @@ static int write_metrics(const cycle_run *r, FILE *out) {
   lhd_json_object_begin(&j);
   lhd_json_member_string(&j, "study", r->study.name);
   lhd_json_member_string(&j, "vehicle", veh->name);
-  lhd_json_member_string(&j, "cycle", r->cycle->name);
   lhd_json_member_number(&j, "exposure_hours", r->cycle->hours);
   lhd_json_member_number(&j, "duration_s", res->cycle.duration_s);
   lhd_json_member_number(&j, "rate_hz", res->rate_hz);
@@ -188,6 +190,7 @@ static int write_metrics(const cycle_run *r, FILE *out) {
   lhd_json_array_end(&j);
   lhd_json_key(&j, "cycle");
   lhd_json_object_begin(&j);
+  lhd_json_member_string(&j, "name", r->cycle->name);
   json_part(&j, &res->cycle);
   lhd_json_object_end(&j);
   lhd_json_key(&j, "daily");

@@ -18,8 +18,9 @@ typedef struct {
   lhd_iso2631_5_person person;
 } cycle_cli_options;
 
-/* Whether study file `path` (resolved) has a cycle called `name`: 1 yes, 0 no (or the file does
- * not parse; the scenario path then reports the problem). */
+/* Whether study file `path` (resolved) has a cycle called `name`: 1 yes, 0 no (also when the
+ * study itself does not load: the scenario path reports that), -1 when its cycles section is
+ * bad (the message is printed). */
 int cli_study_has_cycle(const char *path, const char *name);
 
 /* Run the cycle and write DIR/timeseries.csv, phases.csv and metrics.json atomically; print the
