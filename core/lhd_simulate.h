@@ -203,6 +203,10 @@ typedef struct {
   double force_f_max_hz;       /* highest line, Hz, 0 = 100 Hz; < rate / 2 */
   const double *force_scale;   /* [n_forces] multiplier of each force's r.m.s. (>= 0; NULL:
                                   1), e.g. a scenario's; read at lhd_simulate_create */
+  double force_period_s;       /* period T of the synthesis, s; 0 = the output duration */
+  double force_offset_s;       /* the forces are read at t + offset, s: runs that continue one
+                                  another with the same period, seed and offsets advancing by
+                                  their durations read one continuous record */
   const double *q0;            /* [n] initial DOFs at t = -warmup (NULL: static equilibrium) */
   const double *qdot0;         /* [n] initial velocities (NULL: 0) */
   const double *s0;            /* [n_series] initial series deflections, m or rad (NULL: 0, the

@@ -205,7 +205,7 @@ static void force_inputs(lhd_simulate *s, double t) {
   if (!s->forces_on) return;
   double w, wd, T = s->force_period;
   fade_in(s->cfg.warmup_s, t, &w, &wd);
-  double tt = fmod(t, T);
+  double tt = fmod(t + s->cfg.force_offset_s, T);
   if (tt < 0.0) tt += T;
   for (size_t i = 0; i < s->nf; i++) {
     const opforce *o = &s->op[i];
@@ -701,6 +701,11 @@ static int validate(const lhd_vehicle *veh, const lhd_model *m, const lhd_simula
       return LHD_EINVAL;
     }
   }
+  if (!(c->force_period_s >= 0.0) || !isfinite(c->force_period_s) ||
+      !isfinite(c->force_offset_s)) {
+    lhd_diag_set(diag, "operating forces: bad period or time offset");
+    return LHD_EINVAL;
+  }
   if (!(c->speed_m_s >= 0.0) || !isfinite(c->speed_m_s)) {
     lhd_diag_set(diag, "speed %g m/s: must be finite and >= 0", c->speed_m_s);
     return LHD_EINVAL;
@@ -1035,7 +1040,8 @@ int lhd_simulate_create(const lhd_vehicle *veh, const lhd_model *m,
   }
   if (s->forces_on) {
     size_t samples = (size_t)floor(cfg->duration_s * rate + 1e-9);
-    if ((status = forces_create(s, veh, (double)samples / rate, diag)) != LHD_OK)
+    double T = cfg->force_period_s > 0.0 ? cfg->force_period_s : (double)samples / rate;
+    if ((status = forces_create(s, veh, T, diag)) != LHD_OK)
       goto fail;
   }
   status = LHD_ENOMEM;

@@ -400,7 +400,9 @@ int lhd_cycle_run(const lhd_study *study, const lhd_simulation_spec *spec, const
     c.speed_m_s = v;
     c.standing = v == 0.0;
     c.operating_forces = true;
-    c.force_seed = seed + (uint64_t)i;
+    c.force_seed = seed;
+    c.force_period_s = t_total; /* one record over the cycle, read on the cycle's clock */
+    c.force_offset_s = part->start_s;
     c.force_scale = p->force_scale;
     c.rtol = spec->rtol;
     c.atol = spec->atol;

@@ -30,7 +30,9 @@
  *    boundaries.
  *  - Daily values: A(8) from the cycle's aw over `hours`, VDV(8) = VDV_cycle (t_d / T)^(1/4),
  *    Dzd = Dz_cycle (t_d / T)^(1/6), end-stop impacts per day = impacts t_d / T, Annex C risk.
- *  Operating forces are synthesized per phase (seed + phase index), periodic in the phase.
+ *  - Operating forces: one record over the whole cycle (period = the cycle's duration, the
+ *    road's seed), read on the cycle's clock, so it runs on continuously across the phases;
+ *    each phase scales it by its multipliers.
  */
 #ifndef LHD_CYCLE_RUN_H
 #define LHD_CYCLE_RUN_H

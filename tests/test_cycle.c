@@ -317,22 +317,19 @@ static const char *const continuity_study =
     "vehicle: " LHD_SOURCE_DIR "/studies/vehicles/r1700g.yaml\n"
     "ensemble:\n"
     "  scenarios:\n"
-    "    - {name: haul, load_case: loaded_tramming, road: C, speed_kmh: 10, hours: 2,\n"
-    "       operating_forces: {traction: 0, lateral: 0}}\n"
+    "    - {name: haul, load_case: loaded_tramming, road: C, speed_kmh: 10, hours: 2}\n"
     "simulation: {warmup: 1.0, rtol: 1.0e-9, atol: 1.0e-12}\n"
     "cycles:\n"
     "  - name: split\n"
     "    hours: 2\n"
     "    road: C\n"
     "    phases:\n"
-    "      - {name: a, duration: 2.5, load_case: loaded_tramming, speed_kmh: 10,\n"
-    "         operating_forces: {traction: 0, lateral: 0}}\n"
-    "      - {name: b, duration: 1.5, load_case: loaded_tramming, speed_kmh: 10,\n"
-    "         operating_forces: {traction: 0, lateral: 0}}\n"
-    "      - {name: c, duration: 2.0, load_case: loaded_tramming, speed_kmh: 10,\n"
-    "         operating_forces: {traction: 0, lateral: 0}}\n";
+    "      - {name: a, duration: 2.5, load_case: loaded_tramming, speed_kmh: 10}\n"
+    "      - {name: b, duration: 1.5, load_case: loaded_tramming, speed_kmh: 10}\n"
+    "      - {name: c, duration: 2.0, load_case: loaded_tramming, speed_kmh: 10}\n";
 
-/* Identical phases = one uninterrupted run: the same samples (to the integrator's tolerance),
+/* Identical phases = one uninterrupted run, road and operating forces (one record over the
+ * cycle) included: the same samples (to the integrator's tolerance),
  * and the cycle's metrics those of the scenario run; the per-phase metrics are the metrics of
  * their stretch of one continuous filter output (lhd_wbv on the recorded whole, restarted). */
 static void test_identical_phases_equal_one_run(void **state) {
