@@ -720,9 +720,9 @@ static int validate(const lhd_vehicle *veh, const lhd_model *m, const lhd_simula
                   "speed (config speed_m_s > 0)", name, lhd_dof_name(br->direction));
       return LHD_EINVAL;
     }
-    double cm = br->c + (br->c_speed > 0.0 ? br->c_speed / c->speed_m_s : 0.0);
-    if (br->c_speed > 0.0 && c->standing && c->speed_m_s == 0.0) cm = 1.0; /* locked */
-    if (!(br->k > 0.0) || !(cm > 0.0) || !isfinite(br->k + cm) || br->c < 0.0 ||
+    bool locked = br->c_speed > 0.0 && c->speed_m_s == 0.0; /* standing: c_speed / v rigid */
+    double cm = br->c + (br->c_speed > 0.0 && !locked ? br->c_speed / c->speed_m_s : 0.0);
+    if (!(br->k > 0.0) || !(cm > 0.0 || locked) || !isfinite(br->k + cm) || br->c < 0.0 ||
         br->c_speed < 0.0) {
       lhd_diag_set(diag, "series branch %s %s: needs k > 0 and a damper c + c_speed / v "
                   "> 0 (k %g, c %g, c_speed %g)", name, lhd_dof_name(br->direction), br->k,

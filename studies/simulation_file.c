@@ -123,8 +123,8 @@ static int parse_friction(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lh
   return status;
 }
 
-int lhd_simulation_parse_bucket(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lhd_vehicle *veh,
-                        lhd_simulation_spec *sp) {
+int lhd_simulation_parse_bucket(lhd_yaml_reader *r, const lhd_yaml_cursor *c,
+                                const lhd_vehicle *veh, lhd_simulation_spec *sp) {
   static const char *const keys[] = {"body", "point", "mass_per_pass", "drop_height",
                                      "contact_time", "passes", "first", "interval",
                                      "add_weight", "source", NULL};

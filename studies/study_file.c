@@ -70,7 +70,7 @@ static int set_road_class(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const ch
 
 /* Road: a class letter A-H, or {class | gd_n0, waviness, n_min, coherence, coherence_cutoff}. */
 int lhd_study_parse_road(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lhd_road *defaults,
-                      lhd_road *road, char label[32]) {
+                         lhd_road *road, char label[32]) {
   char name[8];
   if (lhd_yaml_is_scalar(c)) {
     int status = lhd_yaml_string(r, c, name, sizeof name);
@@ -107,8 +107,8 @@ int lhd_study_parse_road(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lhd
 /* A scenario's `operating_forces: {NAME: multiplier, ...}`: each named operating force of the
  * vehicle has its r.m.s. scaled in this scenario (e.g. 0 to switch bucket forces off while
  * hauling); unnamed forces keep 1. */
-int lhd_study_parse_force_scales(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lhd_vehicle *veh,
-                              double *scale) {
+int lhd_study_parse_force_scales(lhd_yaml_reader *r, const lhd_yaml_cursor *c,
+                                 const lhd_vehicle *veh, double *scale) {
   for (size_t i = 0; i < LHD_OPERATING_FORCES_MAX; i++) scale[i] = 1.0;
   lhd_yaml_cursor map;
   int status = lhd_yaml_child(r, c, "operating_forces", false, &map);

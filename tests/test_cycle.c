@@ -609,9 +609,11 @@ static void test_bad_cycles(void **state) {
   struct {
     const char *cycle, *expect;
   } cases[] = {
-      {"  - {name: s, hours: 1, phases: [{name: a, duration: 1, load_case: empty, speed_kmh: 0}]}\n",
+      {"  - {name: s, hours: 1, phases: [{name: a, duration: 1, load_case: empty,\n"
+       "      speed_kmh: 0}]}\n",
        "also a scenario's"},
-      {"  - {name: c, hours: 1, phases: [{name: a, duration: 1, load_case: empty, speed_kmh: 5}]}\n",
+      {"  - {name: c, hours: 1, phases: [{name: a, duration: 1, load_case: empty,\n"
+       "      speed_kmh: 5}]}\n",
        "neither it nor the cycle gives a road"},
       {"  - {name: c, hours: 1, phases: [{name: a, duration: 1, load_case: none, speed_kmh: 0}]}\n",
        "no load case 'none'"},
