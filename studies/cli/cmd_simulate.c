@@ -29,9 +29,10 @@
 
 static const char usage_text[] =
     "usage: lhdopt simulate STUDY.yaml --scenario NAME [--duration S] [--seed N] [--out DIR]\n"
-    "       lhdopt simulate STUDY.yaml --cycle NAME [--seed N] [--out DIR] [person options]\n"
     "                       [--set NAME=VALUE ...] [--report]\n"
-    "                       [--sex male|female] [--start-age Y] [--years N] [--days-per-year D]\n\n"
+    "                       [--sex male|female] [--start-age Y] [--years N] [--days-per-year D]\n"
+    "       lhdopt simulate STUDY.yaml --cycle NAME [--seed N] [--out DIR] [--set ...]\n"
+    "                       [--sex ...] [--start-age ...] [--years ...] [--days-per-year ...]\n\n"
     "Time-domain simulation (SUNDIALS CVODE, BDF) of one scenario of the study: the vehicle in\n"
     "the scenario's load case driving over a synthesized ISO 8608 road (seeded; same track\n"
     "coherence and wheelbase delay as `lhdopt response`) at the scenario's speed (it sets the\n"
@@ -129,8 +130,6 @@ static int parse_args(int argc, char **argv, options *o) {
   }
   if (!o->study_path) return usage("%s", "missing STUDY.yaml");
   if (!o->scenario) return usage("%s", "missing --scenario NAME");
-  if (o->cycle && o->duration_s > 0.0)
-    return usage("%s", "--duration does not apply to a cycle (its phases give the durations)");
   return -1;
 }
 
