@@ -1319,6 +1319,8 @@ int lhd_simulate_run(lhd_simulate *s, lhd_simulate_result *res) {
       continue;
     }
     if (need_stop) {
+      /* a breakpoint a root has reached already (within rounding) is passed */
+      while (bp < nbp && bpt[bp] <= t + 1e-12 * fmax(1.0, fabs(t))) bp++;
       cur_stop = bp < nbp ? fmin(bpt[bp], t_last) : t_last;
       if ((flag = CVodeSetStopTime(r.cvode, cur_stop)) != CV_SUCCESS) {
         status = fail_cvode(s, res, flag, t);
