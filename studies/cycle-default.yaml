@@ -33,9 +33,9 @@ cycles:
         speed_kmh: 4.7        # first gear (r1700g.csv)
         road: D               # broken rock at the draw point (assumption, as default.yaml)
         bucket_entry:         # the pile stops the bucket: rearward force at the bucket, the
-          force: 90000        # tyres push with the same force (N; assumption: about half the
-          start: 4.0          # machine's first-gear rimpull, which is of order 0.35-0.4 of the
-          duration: 2.0       # 51 t loaded weight (r1700g.csv) on a dry floor)
+          force: 90000        # tyres push with the same force (N; assumption: two thirds of
+          start: 4.0          # the traction limit 0.35-0.4 x 38.5 t empty mass (r1700g.csv)
+          duration: 2.0       # x g = 130-150 kN on a dry floor)
           rise: 0.5
       - name: dig
         duration: 8
@@ -44,9 +44,9 @@ cycles:
         operating_forces: {traction: 0, lateral: 0}   # no tramming fluctuation while standing
         bucket_entry: {force: 60000, start: 0.0, duration: 5.0, rise: 1.0}  # crowding, assumption
         bucket:               # rock settling in the bucket as it is racked back (assumption)
-          mass_per_pass: 1500   # kg, a tenth of the 14 t payload (r1700g.csv) per pass
+          mass_per_pass: 1500   # kg, about a tenth of the 14 t payload (r1700g.csv)
           drop_height: 0.2      # m, rock sliding back into the racked bucket
-          contact_time: 0.1
+          contact_time: 0.1     # s, as simulation.bucket's default (docs/simulation.md)
           passes: 2
           first: 5.5
           interval: 1.5
