@@ -112,8 +112,7 @@ static int bucket_point(const lhd_vehicle *veh, const lhd_cycle_phase *p, int *b
                         double point[3], lhd_diag *diag) {
   lhd_simulation_spec sp = p->bucket_spec;
   sp.has_bucket = true;
-  if (!p->has_bucket) {
-    sp.bucket_point_given = false;
+  if (!p->has_bucket) { /* a point still counts if given; the impacts' mass does not matter */
     sp.bucket_mass_given = true;
     sp.bucket.mass_kg = 1.0;
     sp.bucket.passes = 1;
@@ -126,8 +125,7 @@ static int bucket_point(const lhd_vehicle *veh, const lhd_cycle_phase *p, int *b
   return LHD_OK;
 }
 
-static void part_combine(const lhd_cycle_part *parts, size_t n, lhd_cycle_part *out) {
-  lhd_wbv_axis_metrics per[LHD_WBV_AXES][64], *buf = NULL;
+static int part_combine(const lhd_cycle_part *parts, size_t n, lhd_cycle_part *out) {
   memset(out, 0, sizeof *out);
   out->min_tyre_load_N = NAN;
   for (size_t i = 0; i < n; i++) {
@@ -148,14 +146,15 @@ static void part_combine(const lhd_cycle_part *parts, size_t n, lhd_cycle_part *
   }
   out->speed_m_s = out->distance_m / out->duration_s;
   out->dz_m_s2 = LHD_ISO2631_5_DOSE_FACTOR * pow(out->sum_peak6, 1.0 / 6.0);
-  for (int a = 0; a < LHD_WBV_AXES; a++) {
-    lhd_wbv_axis_metrics *m = n <= 64 ? per[a] : (buf = malloc(n * sizeof *buf));
-    if (!m) continue;
+  lhd_wbv_axis_metrics *m = malloc(n * sizeof *m);
+  if (!m) return LHD_ENOMEM;
+  int rc = LHD_OK;
+  for (int a = 0; a < LHD_WBV_AXES && !rc; a++) {
     for (size_t i = 0; i < n; i++) m[i] = parts[i].axis[a];
-    lhd_wbv_axis_metrics_combine(m, n, &out->axis[a]);
-    free(buf);
-    buf = NULL;
+    rc = lhd_wbv_axis_metrics_combine(m, n, &out->axis[a]);
   }
+  free(m);
+  return rc;
 }
 
 int lhd_cycle_run(const lhd_study *study, const lhd_simulation_spec *spec, const lhd_cycle *cy,
@@ -455,7 +454,7 @@ int lhd_cycle_run(const lhd_study *study, const lhd_simulation_spec *spec, const
     part->steps = sr.steps;
     part->rhs_evals = sr.rhs_evals;
   }
-  part_combine(res->phases, cy->n_phases, &res->cycle);
+  if ((rc = part_combine(res->phases, cy->n_phases, &res->cycle))) goto fail;
   /* daily values */
   double td = cy->hours * 3600.0, Tc = res->cycle.duration_s;
   double aw[LHD_WBV_AXES];
