@@ -107,6 +107,7 @@ const char *lhd_constraint_unit(const lhd_constraint *c) {
   case LHD_CONSTRAINT_TYRE_LIFT_OFF: return "N";
   case LHD_CONSTRAINT_FREQUENCY_BAND: return "Hz";
   case LHD_CONSTRAINT_DAMPING_RATIO: return "1";
+  case LHD_CONSTRAINT_END_STOP_IMPACTS: return "per_day";
   default: return "m";
   }
 }
@@ -483,10 +484,34 @@ static double group_strain_energy(const lhd_model *m, const lhd_vehicle *v, cons
   return e;
 }
 
-/* Damping ratio of the connection group's own mode (the largest share of the mode's strain
- * energy, omega^2 / 2 for a mass-normalized shape, in the group's springs along the axis), in
- * each load case used; g = the worst of max(lower - zeta, zeta - upper). at as for
- * band_constraint. */
+/* The connection group's own mode along an axis: the mode with the largest share of its strain
+ * energy (omega^2 / 2 for a mass-normalized shape) in the group's springs along the axis.
+ * Errors: LHD_EINVAL (no mode strains them; diag says so). */
+static int group_mode(const lhd_model *model, const lhd_modes *modes, const lhd_vehicle *v,
+                      const char *target, int direction, size_t *mode, lhd_diag *diag) {
+  size_t best = modes->n;
+  double best_share = 0.0;
+  for (size_t j = 0; j < modes->n; j++) {
+    double w = 2.0 * LHD_PI * modes->freq_hz[j];
+    double share =
+        group_strain_energy(model, v, target, direction, modes->shape + j * modes->n) /
+        (0.5 * w * w);
+    if (share > best_share) {
+      best_share = share;
+      best = j;
+    }
+  }
+  if (best == modes->n) {
+    lhd_diag_set(diag, "no mode strains %s along %s (no stiffness there?)", target,
+                 lhd_dof_name(direction));
+    return LHD_EINVAL;
+  }
+  *mode = best;
+  return LHD_OK;
+}
+
+/* Damping ratio of the connection group's own mode (group_mode) in each load case used;
+ * g = the worst of max(lower - zeta, zeta - upper). at as for band_constraint. */
 static int damping_constraint(load_cases *lc, const lhd_ensemble *ens,
                               const lhd_constraint *c, double *g, active_mode *at,
                               lhd_diag *diag) {
@@ -496,25 +521,10 @@ static int damping_constraint(load_cases *lc, const lhd_ensemble *ens,
     const lhd_model *model;
     const lhd_modes *modes;
     int status = load_case_get(lc, l, &model, &modes, 1, diag);
+    size_t best = 0;
+    if (!status) status = group_mode(model, modes, lc->v, c->target, c->direction, &best, diag);
     if (status) return status;
-    size_t best = modes->n;
-    double best_share = 0.0;
-    for (size_t j = 0; j < modes->n; j++) {
-      double w = 2.0 * LHD_PI * modes->freq_hz[j];
-      double share = group_strain_energy(model, lc->v, c->target, c->direction,
-                                         modes->shape + j * modes->n) / (0.5 * w * w);
-      if (share > best_share) {
-        best_share = share;
-        best = j;
-      }
-    }
-    int found = best < modes->n;
-    double zeta = found ? modes->damping_ratio[best] : NAN;
-    if (!found) {
-      lhd_diag_set(diag, "no mode strains %s along %s (no stiffness there?)", c->target,
-                   lhd_dof_name(c->direction));
-      return LHD_EINVAL;
-    }
+    double zeta = modes->damping_ratio[best];
     double here = fmax(c->lower - zeta, zeta - c->upper);
     if (at && here > worst)
       *at = (active_mode){l, best, c->lower - zeta >= zeta - c->upper ? -1.0 : 1.0};
@@ -545,6 +555,77 @@ static int static_constraint(load_cases *lc, const lhd_ensemble *ens, const lhd_
   }
   if (!found) return LHD_EINVAL;
   *g = worst;
+  return LHD_OK;
+}
+
+/* Most load cases whose impact-rate derivatives are analytic (more: finite differences). */
+#define IMPACT_LOAD_CASES_MAX 8
+
+/* What the derivative of an end_stop_impacts constraint needs beyond the travels' (filled by
+ * impact_constraint): per load case the group's own mode and the weight W_l = sum 3600 h E of
+ * its scenarios and connections, so that d N = sum_l W_l d nu0_l + (the travels' part). */
+typedef struct {
+  size_t mode[IMPACT_LOAD_CASES_MAX];
+  double weight[IMPACT_LOAD_CASES_MAX];
+} impact_modes;
+
+/* The expected end-stop impacts per day of constraint c (Rice, lhd_design_problem.h) on the
+ * ensemble result r of vehicle v, minus the allowed number, in *g. With n_params > 0 (r carries
+ * derivatives), also the part of dg/d theta_p that comes through the r.m.s. travels
+ * (dg_sigma[p]) and, in *im, what the part through nu0 needs. */
+static int impact_constraint(load_cases *lc, const lhd_ensemble_result *r,
+                             const lhd_ensemble *ens, const lhd_constraint *c, double *g,
+                             size_t n_params, double *dg_sigma, impact_modes *im,
+                             lhd_diag *diag) {
+  const lhd_vehicle *v = lc->v;
+  size_t ns = r->n_scenarios, no = r->n_outputs;
+  double total = 0.0;
+  int found = 0;
+  for (size_t q = 0; q < n_params; q++) dg_sigma[q] = 0.0;
+  for (size_t l = 0; l < lc->n; l++) {
+    if (!load_case_used(ens, l)) continue;
+    const lhd_model *model;
+    const lhd_modes *modes;
+    size_t mode = 0;
+    int status = load_case_get(lc, l, &model, &modes, 0, diag);
+    if (!status) status = group_mode(model, modes, v, c->target, c->direction, &mode, diag);
+    if (status) return status;
+    double nu0 = modes->freq_hz[mode], weight = 0.0;
+    for (size_t o = 0; o < no; o++) {
+      const lhd_output *out = &r->outputs[o];
+      if (!is_travel_output(v, out, c->target, c->direction)) continue;
+      double half = 0.5 * v->connections[out->connection].stroke_m;
+      double b[2] = {c->compression_m > 0 ? c->compression_m : half,
+                     c->extension_m > 0 ? c->extension_m : half};
+      if (!(b[0] > 0 && b[1] > 0)) {
+        lhd_diag_set(diag, "connection %s has no stroke: give compression and extension",
+                     v->connections[out->connection].name);
+        return LHD_EINVAL;
+      }
+      found = 1;
+      for (size_t s = 0; s < ns; s++) {
+        if (ens->scenarios[s].load_case != l) continue;
+        double sigma = r->output_rms[s * no + o], day_s = 3600.0 * ens->scenarios[s].hours;
+        if (!(sigma > 0)) continue; /* a travel that does not move never reaches a stop */
+        double e = 0.0, de = 0.0;   /* sum of exp(-b^2 / 2 sigma^2) and its d / d sigma */
+        for (int k = 0; k < 2; k++) {
+          double x = b[k] / sigma, ek = exp(-0.5 * x * x);
+          e += ek;
+          de += ek * x * x / sigma;
+        }
+        total += day_s * nu0 * e;
+        weight += day_s * e;
+        for (size_t q = 0; q < n_params; q++)
+          dg_sigma[q] += day_s * nu0 * de * r->d_output_rms[(q * ns + s) * no + o];
+      }
+    }
+    if (im && l < IMPACT_LOAD_CASES_MAX) {
+      im->mode[l] = mode;
+      im->weight[l] = weight;
+    }
+  }
+  if (!found) return LHD_EINVAL;
+  *g = total - c->impacts_per_day;
   return LHD_OK;
 }
 
@@ -597,6 +678,7 @@ typedef struct {
                                                       the variable's unit (health factors in) */
   double dc[2 * LHD_DESIGN_COMPONENTS_MAX][LHD_OPT_MAX_VARIABLES]; /* the objectives'
                                                       components (lhd_design_components) */
+  impact_modes impacts[LHD_OPT_MAX_CONSTRAINTS];   /* end_stop_impacts: the nu0 part's inputs */
   int valid;                                       /* every derivative was had */
 } vehicle_tangent;
 
@@ -612,7 +694,8 @@ static int output_needed(const lhd_output *o, void *user) {
   }
   for (size_t j = 0; j < p->n_constraints; j++) {
     const lhd_constraint *c = &p->constraints[j];
-    if (c->kind == LHD_CONSTRAINT_TRAVEL && is_travel_output(v, o, c->target, c->direction))
+    if ((c->kind == LHD_CONSTRAINT_TRAVEL || c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS) &&
+        is_travel_output(v, o, c->target, c->direction))
       return 1;
     if (c->kind == LHD_CONSTRAINT_TYRE_LIFT_OFF && o->kind == LHD_OUTPUT_TYRE_LOAD) return 1;
   }
@@ -734,7 +817,8 @@ static int model_constraint_derivatives(const lhd_design_problem *p, load_cases 
   for (size_t j = 0; j < p->n_constraints; j++)
     any |= p->constraints[j].kind == LHD_CONSTRAINT_STATIC_DEFLECTION ||
            p->constraints[j].kind == LHD_CONSTRAINT_FREQUENCY_BAND ||
-           p->constraints[j].kind == LHD_CONSTRAINT_DAMPING_RATIO;
+           p->constraints[j].kind == LHD_CONSTRAINT_DAMPING_RATIO ||
+           p->constraints[j].kind == LHD_CONSTRAINT_END_STOP_IMPACTS;
   active_mode at[LHD_OPT_MAX_CONSTRAINTS];
   memset(at, 0, sizeof at);
   int status = LHD_OK;
@@ -754,6 +838,26 @@ static int model_constraint_derivatives(const lhd_design_problem *p, load_cases 
     for (size_t j = 0; j < p->n_constraints && !status; j++) {
       const lhd_constraint *c = &p->constraints[j];
       if (c->kind == LHD_CONSTRAINT_TRAVEL || c->kind == LHD_CONSTRAINT_TYRE_LIFT_OFF) continue;
+      if (c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS) {
+        /* the nu0 part: each load case's own-mode frequency by its eigenvalue's sensitivity */
+        for (size_t l = 0; l < lc->n && !status; l++) {
+          if (!load_case_used(p->ensemble, l)) continue;
+          const lhd_model *ml, *ml_lo, *ml_hi;
+          const lhd_modes *modes;
+          status = load_case_get(lc, l, &ml, &modes, 0, NULL);
+          if (!status) status = load_case_get(&lo, l, &ml_lo, NULL, 0, NULL);
+          if (!status) status = load_case_get(&hi, l, &ml_hi, NULL, 0, NULL);
+          if (status) break;
+          size_t mode = t->impacts[j].mode[l];
+          const double *phi = modes->shape + mode * modes->n;
+          double w = 2.0 * LHD_PI * modes->freq_hz[mode], k_lo, k_hi, m_l, m_h;
+          locked_forms(ml_lo, phi, &k_lo, &m_l);
+          locked_forms(ml_hi, phi, &k_hi, &m_h);
+          double dlambda = (k_hi - k_lo - w * w * (m_h - m_l)) / span;
+          t->dg[j][q] += t->impacts[j].weight[l] * dlambda / (2.0 * w * 2.0 * LHD_PI);
+        }
+        continue;
+      }
       const lhd_model *m = NULL, *m_lo = NULL, *m_hi = NULL;
       const lhd_modes *modes = NULL;
       if (c->kind != LHD_CONSTRAINT_STATIC_DEFLECTION) {
@@ -865,6 +969,17 @@ static int evaluate_vehicle(const lhd_design_problem *p, const lhd_vehicle *vp,
       status = model_constraint(&lc, p->ensemble, c, &out->g[j], diag);
       out->g_scale[j] = c->upper_hz - c->lower_hz;
       break;
+    case LHD_CONSTRAINT_END_STOP_IMPACTS: {
+      int with_t = t && t->valid;
+      if (with_t && lc.n > IMPACT_LOAD_CASES_MAX) t->valid = with_t = 0;
+      double dg_sigma[LHD_OPT_MAX_VARIABLES];
+      status = impact_constraint(&lc, &r, ens, c, &out->g[j], with_t ? t->n : 0, dg_sigma,
+                                 with_t ? &t->impacts[j] : NULL, diag);
+      for (size_t q = 0; with_t && !status && q < t->n; q++) t->dg[j][q] = dg_sigma[q];
+      /* of order one at one impact a day when none are allowed */
+      out->g_scale[j] = fmax(c->impacts_per_day, 1.0);
+      break;
+    }
     case LHD_CONSTRAINT_DAMPING_RATIO:
       status = model_constraint(&lc, p->ensemble, c, &out->g[j], diag);
       /* the band's width, or the one bound given */

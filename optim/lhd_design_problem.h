@@ -18,8 +18,18 @@
  *    connection group's own mode along an axis: the mode that stores the largest share of its
  *    strain energy in those connections' springs along that axis (the seat's vertical
  *    suspension mode for seat, z), at the modes' default speed. It keeps a design to damping a
- *    real part can deliver (a seat damper near 0.2-0.5, an elastomer mount below about 0.2).
- * Each is the worst case over the scenarios (or load cases) of the ensemble.
+ *    real part can deliver (a seat damper near 0.2-0.5, an elastomer mount below about 0.2);
+ *  - end_stop_impacts (1/day): expected end-stop impacts of a connection group along an axis
+ *    per working day - limit, the frequency-domain surrogate of the time-domain impact count:
+ *    Rice's level-crossing rate of a Gaussian travel, nu = nu0 (exp(-b_c^2 / 2 sigma^2) +
+ *    exp(-b_e^2 / 2 sigma^2)) per second (b_c, b_e the free travels in compression and
+ *    extension, sigma the r.m.s. travel), summed over the group's connections and over the
+ *    scenarios times their hours. nu0 = sigma_v / (2 pi sigma), the travel's mean zero
+ *    up-crossing rate, is taken as the undamped natural frequency of the group's own mode (the
+ *    mode of the damping_ratio constraint): exact for one mass on the connection under a white
+ *    base acceleration, a narrow-band estimate otherwise (docs/optimization.md says how good).
+ * Each is the worst case over the scenarios (or load cases) of the ensemble (end_stop_impacts:
+ * their sum).
  *
  * With an operator population (lhd_ensemble.operators, lhd_operator.h) every design is evaluated
  * for each operator's seated mass: the objectives are the worst operator's or the weighted mean,
@@ -87,7 +97,7 @@ int lhd_metric_value(const lhd_vehicle *v, const lhd_ensemble_result *r, const l
 
 enum lhd_constraint_kind {
   LHD_CONSTRAINT_TRAVEL, LHD_CONSTRAINT_TYRE_LIFT_OFF, LHD_CONSTRAINT_STATIC_DEFLECTION,
-  LHD_CONSTRAINT_FREQUENCY_BAND, LHD_CONSTRAINT_DAMPING_RATIO
+  LHD_CONSTRAINT_FREQUENCY_BAND, LHD_CONSTRAINT_DAMPING_RATIO, LHD_CONSTRAINT_END_STOP_IMPACTS
 };
 
 typedef struct {
@@ -101,6 +111,10 @@ typedef struct {
   int load_case;                 /* static deflection: load case index, -1 = every one used */
   double lower_hz, upper_hz;     /* frequency band to stay out of */
   double lower, upper;           /* damping ratio: the band to stay in (-inf / +inf: no bound) */
+  double impacts_per_day;        /* end_stop_impacts: the impacts allowed per day, >= 0 */
+  double compression_m, extension_m; /* end_stop_impacts: free travel from the static position
+                                    to the stop, m (0: half the connection's stroke, as the
+                                    simulation's default end-stops) */
   char column[LHD_COLUMN_MAX];   /* "seat_travel_m" */
 } lhd_constraint;
 

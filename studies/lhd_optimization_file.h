@@ -9,6 +9,7 @@
 #include "lhd_design_problem.h"
 #include "lhd_error.h"
 #include "lhd_optimizer.h"
+#include "lhd_shock_eval.h"
 #include "lhd_study_file.h"
 
 #ifdef __cplusplus
@@ -19,12 +20,20 @@ typedef struct {
   lhd_design_problem problem;   /* refers to the study's vehicle and ensemble */
   lhd_opt_settings settings;
   size_t pareto_points;         /* epsilon-constraint points including both ends, >= 2 */
+  lhd_time_domain time_domain;  /* the `time_domain` section (present false without one) with
+                                   the study's simulation section; owned */
 } lhd_optimization;
 
-/* Parse the optimization sections of the study file `path` (already loaded as `study`).
+/* Parse the optimization sections of the study file `path` (already loaded as `study`), with
+ * the `time_domain` section and, when that or an end_stop_impacts constraint needs it, the
+ * `simulation` section (an end_stop_impacts constraint without its own free travels takes those
+ * of the simulation's end-stop on its connection and axis). Free with lhd_optimization_free.
  * Errors: LHD_EIO, LHD_EPARSE (diag "FILE:LINE:COL: error: ... (key PATH)"), LHD_ENOMEM. */
 int lhd_optimization_file_load(const char *path, const lhd_study *study, lhd_optimization *out,
                                lhd_diag *diag);
+
+/* Free what an optimization owns (its time-domain section) and zero it; NULL is a no-op. */
+void lhd_optimization_free(lhd_optimization *optimization);
 
 enum lhd_doe_method { LHD_DOE_LHS, LHD_DOE_SOBOL, LHD_DOE_FACTORIAL };
 

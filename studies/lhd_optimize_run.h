@@ -7,6 +7,17 @@
  * front's designs once more for their exact values, takes the front point with the lowest
  * primary objective as the best design, and evaluates the baseline and the best scenario by
  * scenario for the per-scenario comparison (best.csv). It prints nothing and writes no files.
+ *
+ * With a `time_domain` section (lhd_shock_eval.h) it then simulates the baseline and the
+ * front's designs (all, the best or none, as `verify` says), and when `polish` has a budget it
+ * polishes the best design in the time domain: a compass search on the scaled variables from
+ * the best feasible front design, each poll simulating the 2n neighbours at +- step x the
+ * variable's range (clamped to the bounds) with the same seeds, moving to the best neighbour
+ * that is better - smaller time-domain primary objective among designs feasible in the time
+ * domain (end_stop_impacts counted) and in the frequency domain (every other constraint), or a
+ * smaller violation while none is feasible - and halving the step when none is, until the step
+ * falls below min_step or the budget of simulated designs is spent. Deterministic: the
+ * neighbours are polled in a fixed order and the first of equal ones wins.
  */
 #ifndef LHD_OPTIMIZE_RUN_H
 #define LHD_OPTIMIZE_RUN_H
@@ -19,6 +30,7 @@
 #include "lhd_optimization_file.h"
 #include "lhd_optimizer.h"
 #include "lhd_run.h"
+#include "lhd_shock_eval.h"
 #include "lhd_study_file.h"
 
 #ifdef __cplusplus
@@ -59,6 +71,28 @@ typedef struct {
   lhd_optimize_design design; /* the same design in physical units, evaluated again */
 } lhd_optimize_front_point;
 
+/* The time-domain part of a run (only with a time_domain section). */
+typedef struct {
+  int present;                          /* the study has a time_domain section */
+  lhd_shock_metrics baseline;           /* the machine as built */
+  lhd_shock_metrics *front;             /* [n_front] the front's designs, where verified */
+  unsigned char *verified;              /* [n_front] 1: front[i] was simulated */
+  int polished;                         /* a polish ran (start and result below) */
+  lhd_optimize_design polish_start;     /* the best feasible front design, frequency domain */
+  lhd_optimize_design polish_result;    /* the polished design (= the start when no neighbour
+                                           was better); feasible: in the frequency domain,
+                                           end_stop_impacts surrogates left out */
+  lhd_shock_metrics polish_start_td, polish_result_td;
+  int polish_feasible;                  /* the polished design holds every constraint, the
+                                           end_stop_impacts ones counted in the time domain */
+  size_t polish_evaluations;            /* designs the polish simulated */
+  size_t polish_moves;                  /* accepted moves */
+  double polish_final_step;             /* the step when it stopped, fraction of the range */
+  size_t designs;                       /* designs simulated in all */
+  size_t runs;                          /* runs (design x operator x scenario x seed) */
+  double elapsed_s;                     /* wall-clock time of the time-domain work, s */
+} lhd_optimize_time_domain;
+
 typedef struct {
   unsigned long seed;                   /* the seed the run used */
   lhd_optimize_design baseline;         /* the machine as built */
@@ -76,6 +110,8 @@ typedef struct {
   double elapsed_s;                     /* wall-clock time of the baseline evaluation and the
                                            search, s */
   int interrupted;                      /* the stop flag cut the search short */
+  lhd_optimize_time_domain td;          /* verification and polish (td.present 0 without a
+                                           time_domain section) */
 } lhd_optimize_run_result;
 
 /* Run the optimization `opt` of `study` (opt loaded for this study: its problem refers to the

@@ -147,10 +147,12 @@ static int parse_constraint(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const 
                             lhd_constraint *con) {
   static const char *const keys[] = {"name", "type", "connection", "body", "direction", "sigma",
                                      "limit", "fraction_of_stroke", "load_case", "lower_hz",
-                                     "upper_hz", "lower", "upper", "source", NULL};
-  enum { N_TYPES = 5 };
-  static const char *const types[N_TYPES] = {"travel", "tyre_lift_off", "static_deflection",
-                                             "frequency_band", "damping_ratio"};
+                                     "upper_hz", "lower", "upper", "compression", "extension",
+                                     "source", NULL};
+  enum { N_TYPES = 6 };
+  static const char *const types[N_TYPES] = {"travel",         "tyre_lift_off",
+                                             "static_deflection", "frequency_band",
+                                             "damping_ratio", "end_stop_impacts"};
   const lhd_vehicle *veh = &st->vehicle;
   lhd_yaml_cursor v;
   char type[32];
@@ -167,7 +169,8 @@ static int parse_constraint(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const 
   while (k < N_TYPES && strcmp(types[k], type)) k++;
   if (k == N_TYPES)
     return lhd_yaml_error(r, &v, "unknown constraint type '%s' (travel, tyre_lift_off, "
-                             "static_deflection, frequency_band, damping_ratio)", type);
+                             "static_deflection, frequency_band, damping_ratio, "
+                             "end_stop_impacts)", type);
   con->kind = (enum lhd_constraint_kind)k;
   /* each type takes only its own keys: one that does not apply is an error, not ignored */
   static const char *const type_keys[N_TYPES][9] = {
@@ -176,7 +179,9 @@ static int parse_constraint(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const 
       {"name", "type", "sigma", "source", NULL},
       {"name", "type", "connection", "direction", "limit", "load_case", "source", NULL},
       {"name", "type", "body", "direction", "lower_hz", "upper_hz", "source", NULL},
-      {"name", "type", "connection", "direction", "lower", "upper", "source", NULL}};
+      {"name", "type", "connection", "direction", "lower", "upper", "source", NULL},
+      {"name", "type", "connection", "direction", "limit", "compression", "extension", "source",
+       NULL}};
   status = lhd_yaml_expect_mapping(r, c, type_keys[k]);
   if (!status) status = parse_axis(r, c, "direction", &con->direction);
   if (!status) status = opt_positive(r, c, "sigma", &con->sigma);
@@ -238,6 +243,13 @@ static int parse_constraint(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const 
       status = lhd_yaml_error(r, &hi, "upper must be above lower");
     break;
   }
+  case LHD_CONSTRAINT_END_STOP_IMPACTS:
+    status = parse_group(r, c, veh, con->target);
+    if (!status) status = lhd_yaml_child(r, c, "limit", true, &v);
+    if (!status) status = lhd_yaml_nonnegative(r, &v, &con->impacts_per_day);
+    if (!status) status = opt_positive(r, c, "compression", &con->compression_m);
+    if (!status) status = opt_positive(r, c, "extension", &con->extension_m);
+    break;
   }
   return status;
 }
@@ -334,6 +346,167 @@ static int parse_optimizer(lhd_yaml_reader *r, const lhd_yaml_cursor *c, lhd_opt
   return status;
 }
 
+/* The `time_domain` section (docs/optimization.md); the simulation section is read later. */
+static int parse_time_domain(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lhd_study *st,
+                             lhd_optimization *o) {
+  static const char *const keys[] = {"scenarios", "duration", "seeds", "verify", "polish",
+                                     "source", NULL};
+  static const char *const polish_keys[] = {"max_evaluations", "step", "min_step", "source",
+                                            NULL};
+  lhd_time_domain *td = &o->time_domain;
+  td->present = true;
+  td->duration_s = LHD_SHOCK_DURATION_DEFAULT;
+  td->verify = LHD_SHOCK_VERIFY_PARETO;
+  td->polish_step = 0.125;
+  td->polish_min_step = 1.0 / 64.0;
+  int has_impacts = 0;
+  for (size_t j = 0; j < o->problem.n_constraints; j++)
+    has_impacts |= o->problem.constraints[j].kind == LHD_CONSTRAINT_END_STOP_IMPACTS;
+  td->polish_max_evaluations = has_impacts ? 30 : 0;
+  lhd_yaml_cursor v, item;
+  size_t n = 0;
+  int status = lhd_yaml_expect_mapping(r, c, keys);
+  if (!status) status = lhd_yaml_child(r, c, "scenarios", false, &v);
+  if (!status && v.node) {
+    status = lhd_yaml_expect_sequence(r, &v, &n);
+    if (!status && (n == 0 || n > LHD_SHOCK_SCENARIOS_MAX))
+      status = lhd_yaml_error(r, &v, "give 1 to %d scenarios", LHD_SHOCK_SCENARIOS_MAX);
+    for (size_t i = 0; i < n && !status; i++) {
+      char name[LHD_NAME_MAX];
+      status = lhd_yaml_item(r, &v, i, &item);
+      if (!status) status = lhd_yaml_string(r, &item, name, sizeof name);
+      size_t s = 0;
+      while (!status && s < st->ensemble.n_scenarios &&
+             strcmp(st->ensemble.scenarios[s].name, name))
+        s++;
+      if (!status && s == st->ensemble.n_scenarios)
+        status = lhd_yaml_error(r, &item, "the study has no scenario '%s'", name);
+      for (size_t k = 0; k < i && !status; k++)
+        if (td->scenarios[k] == s)
+          status = lhd_yaml_error(r, &item, "scenario '%s' given twice", name);
+      td->scenarios[i] = s;
+    }
+    td->n_scenarios = n;
+  } else if (!status) {
+    if (st->ensemble.n_scenarios > LHD_SHOCK_SCENARIOS_MAX)
+      status = lhd_yaml_error(r, c, "the study has more than %d scenarios: name those to simulate "
+                              "in time_domain.scenarios", LHD_SHOCK_SCENARIOS_MAX);
+    for (size_t s = 0; !status && s < st->ensemble.n_scenarios; s++) td->scenarios[s] = s;
+    td->n_scenarios = st->ensemble.n_scenarios;
+  }
+  if (!status) status = opt_positive(r, c, "duration", &td->duration_s);
+  if (!status) status = lhd_yaml_child(r, c, "seeds", false, &v);
+  if (!status && v.node) {
+    status = lhd_yaml_expect_sequence(r, &v, &n);
+    if (!status && (n == 0 || n > LHD_SHOCK_SEEDS_MAX))
+      status = lhd_yaml_error(r, &v, "give 1 to %d seeds", LHD_SHOCK_SEEDS_MAX);
+    for (size_t i = 0; i < n && !status; i++) {
+      double seed = 0;
+      status = lhd_yaml_item(r, &v, i, &item);
+      if (!status) status = lhd_yaml_number(r, &item, &seed);
+      if (!status && (seed != floor(seed) || seed < 0 || seed > LHD_SEED_MAX))
+        status = lhd_yaml_error(r, &item, "a seed is an integer from 0 to 2^53");
+      td->seeds[i] = (uint64_t)seed;
+      for (size_t k = 0; k < i && !status; k++)
+        if (td->seeds[k] == td->seeds[i])
+          status = lhd_yaml_error(r, &item, "seed %g given twice", seed);
+    }
+    td->n_seeds = n;
+  }
+  if (!status) status = lhd_yaml_child(r, c, "verify", false, &v);
+  if (!status && v.node) {
+    char name[16];
+    status = lhd_yaml_string(r, &v, name, sizeof name);
+    if (!status) {
+      if (!strcmp(name, "pareto")) td->verify = LHD_SHOCK_VERIFY_PARETO;
+      else if (!strcmp(name, "best")) td->verify = LHD_SHOCK_VERIFY_BEST;
+      else if (!strcmp(name, "none")) td->verify = LHD_SHOCK_VERIFY_NONE;
+      else status = lhd_yaml_error(r, &v, "verify must be pareto, best or none, found '%s'", name);
+    }
+  }
+  lhd_yaml_cursor polish;
+  if (!status) status = lhd_yaml_child(r, c, "polish", false, &polish);
+  if (!status && polish.node) {
+    double evals = (double)td->polish_max_evaluations;
+    status = lhd_yaml_expect_mapping(r, &polish, polish_keys);
+    if (!status)
+      status = lhd_yaml_opt_integer(r, &polish, "max_evaluations", 0, 1e6, "0 to 1e6", &evals);
+    if (!status) td->polish_max_evaluations = (size_t)evals;
+    if (!status) status = opt_positive(r, &polish, "step", &td->polish_step);
+    if (!status && td->polish_step > 1)
+      status = lhd_yaml_error(r, &polish, "polish.step is a fraction of each variable's range "
+                              "(0 to 1)");
+    if (!status) status = opt_positive(r, &polish, "min_step", &td->polish_min_step);
+    if (!status && !(td->polish_min_step <= td->polish_step))
+      status = lhd_yaml_error(r, &polish, "polish.min_step must not exceed polish.step");
+  }
+  const lhd_metric *f0 = &o->problem.objectives[0];
+  if (!status && td->polish_max_evaluations > 0 && f0->kind != LHD_METRIC_A8 &&
+      f0->kind != LHD_METRIC_VDV8)
+    status = lhd_yaml_error(r, polish.node ? &polish : c,
+                            "the time-domain polish minimizes a8 or vdv8: the primary objective "
+                            "is %s (set polish: {max_evaluations: 0})",
+                            lhd_metric_info_of(f0->kind)->name);
+  return status;
+}
+
+/* The simulation section for the time domain and the end_stop_impacts constraints: a
+ * constraint's free travels default to those of the simulation's end-stop on its connections
+ * and axis; with a time_domain section that end-stop must exist (else nothing would count). */
+static int resolve_end_stops(lhd_yaml_reader *r, const lhd_yaml_cursor *root, const char *path,
+                             const lhd_study *st, lhd_optimization *o, lhd_diag *diag) {
+  lhd_time_domain *td = &o->time_domain;
+  lhd_design_problem *p = &o->problem;
+  int needed = td->present;
+  for (size_t j = 0; j < p->n_constraints; j++)
+    needed |= p->constraints[j].kind == LHD_CONSTRAINT_END_STOP_IMPACTS;
+  if (!needed) return LHD_OK;
+  int status = lhd_simulation_file_load(path, &st->vehicle, &td->simulation, diag);
+  if (status) return status;
+  if (td->present && td->n_seeds == 0) {
+    td->seeds[0] = td->simulation.seed;
+    td->n_seeds = 1;
+  }
+  lhd_yaml_cursor list, item;
+  if (td->simulation.n_end_stops > LHD_SHOCK_STOPS_MAX) {
+    lhd_yaml_child(r, root, "simulation", true, &list);
+    return lhd_yaml_error(r, &list, "the time domain counts at most %d end-stops",
+                          LHD_SHOCK_STOPS_MAX);
+  }
+  status = lhd_yaml_child(r, root, "constraints", false, &list);
+  for (size_t j = 0; j < p->n_constraints && !status; j++) {
+    lhd_constraint *c = &p->constraints[j];
+    if (c->kind != LHD_CONSTRAINT_END_STOP_IMPACTS) continue;
+    const lhd_simulate_end_stop *stop = NULL;
+    for (size_t e = 0; e < td->simulation.n_end_stops && !stop; e++) {
+      const lhd_simulate_end_stop *s = &td->simulation.end_stops[e];
+      if (s->axis == c->direction &&
+          !strcmp(st->vehicle.connections[s->connection].param, c->target))
+        stop = s;
+    }
+    status = lhd_yaml_item(r, &list, j, &item);
+    if (!status && !stop && td->present)
+      status = lhd_yaml_error(r, &item, "the simulation section has no end-stop on %s along %s: "
+                              "the time domain would count no impacts", c->target,
+                              lhd_dof_name(c->direction));
+    if (!status && stop && !(c->compression_m > 0)) c->compression_m = stop->compression_m;
+    if (!status && stop && !(c->extension_m > 0)) c->extension_m = stop->extension_m;
+    for (size_t i = 0; !status && i < st->vehicle.n_connections; i++)
+      if (!strcmp(st->vehicle.connections[i].param, c->target) &&
+          !(c->compression_m > 0 && c->extension_m > 0) &&
+          !(st->vehicle.connections[i].stroke_m > 0))
+        status = lhd_yaml_error(r, &item, "connection %s has no stroke and no end-stop: give "
+                                "compression and extension (m)", st->vehicle.connections[i].name);
+  }
+  return status;
+}
+
+void lhd_optimization_free(lhd_optimization *o) {
+  if (!o) return;
+  lhd_time_domain_free(&o->time_domain);
+  memset(o, 0, sizeof *o);
+}
+
 int lhd_optimization_file_load(const char *path, const lhd_study *st, lhd_optimization *out,
                                lhd_diag *diag) {
   if (out) memset(out, 0, sizeof *out);
@@ -364,8 +537,14 @@ int lhd_optimization_file_load(const char *path, const lhd_study *st, lhd_optimi
   if (!status) status = parse_constraints(&r, &root, st, &o.problem);
   if (!status) status = lhd_yaml_child(&r, &root, "optimizer", false, &v);
   if (!status && v.node) status = parse_optimizer(&r, &v, &o);
+  if (!status) status = lhd_yaml_child(&r, &root, "time_domain", false, &v);
+  if (!status && v.node) status = parse_time_domain(&r, &v, st, &o);
+  if (!status) status = resolve_end_stops(&r, &root, path, st, &o, diag);
   lhd_yaml_reader_close(&r);
-  if (status) return status;
+  if (status) {
+    lhd_time_domain_free(&o.time_domain);
+    return status;
+  }
   lhd_design_problem_name_columns(&o.problem);
   *out = o;
   return LHD_OK;

@@ -150,6 +150,168 @@ static int evaluate_front(const lhd_design_problem *p, double tol, const lhd_opt
   return LHD_OK;
 }
 
+/* ---- the time domain: verification of the front and the polish */
+
+/* The largest normalized violation of a frequency-domain evaluation's constraints, the
+ * end_stop_impacts surrogates left out (the time domain counts those); -inf without any. */
+static double fd_violation(const lhd_design_problem *p, const lhd_design_eval *e) {
+  double worst = -INFINITY;
+  for (size_t j = 0; j < p->n_constraints; j++)
+    if (p->constraints[j].kind != LHD_CONSTRAINT_END_STOP_IMPACTS)
+      worst = fmax(worst, e->g[j] / e->g_scale[j]);
+  return worst;
+}
+
+/* A polish candidate: its frequency- and time-domain evaluations and how it ranks. */
+typedef struct {
+  double u[LHD_OPT_MAX_VARIABLES];
+  lhd_optimize_design design;
+  lhd_shock_metrics td;
+  double f;                      /* time-domain primary objective (inf when not evaluated) */
+  double violation;              /* largest normalized violation, both domains */
+} candidate;
+
+static void rank(const lhd_design_problem *p, candidate *c) {
+  c->f = INFINITY;
+  c->violation = INFINITY;
+  if (c->design.eval.status || c->td.status) return;
+  if (lhd_shock_objective(&p->objectives[0], &c->td, &c->f)) c->f = INFINITY;
+  c->violation = fmax(fd_violation(p, &c->design.eval), lhd_shock_violation(p, &c->td));
+}
+
+/* a better than b: among feasible designs the lower objective, else the smaller violation. */
+static int better(const candidate *a, const candidate *b, double tol) {
+  int fa = a->violation <= tol, fb = b->violation <= tol;
+  if (fa && fb) return a->f < b->f;
+  if (fa != fb) return fa;
+  return a->violation < b->violation;
+}
+
+/* The compass search of lhd_optimize_run.h from the front's best design. */
+static int polish(const lhd_study *study, const lhd_optimization *opt,
+                  const lhd_design_problem *p, const lhd_opt_settings *settings,
+                  const lhd_run_control *control, lhd_optimize_run_result *out) {
+  const lhd_time_domain *td = &opt->time_domain;
+  lhd_optimize_time_domain *r = &out->td;
+  size_t n = p->n_vars;
+  double lo_x[LHD_OPT_MAX_VARIABLES], hi_x[LHD_OPT_MAX_VARIABLES];
+  double lo[LHD_OPT_MAX_VARIABLES], hi[LHD_OPT_MAX_VARIABLES];
+  for (size_t i = 0; i < n; i++) {
+    lo_x[i] = p->vars[i].lower;
+    hi_x[i] = p->vars[i].upper;
+  }
+  lhd_design_to_scaled(p, lo_x, lo);
+  lhd_design_to_scaled(p, hi_x, hi);
+  candidate *trial = calloc(2 * n + 1, sizeof *trial);
+  const double **xs = calloc(2 * n, sizeof *xs);
+  lhd_shock_metrics *tds = calloc(2 * n, sizeof *tds);
+  if (!trial || !xs || !tds) {
+    free(trial);
+    free(xs);
+    free(tds);
+    return LHD_ENOMEM;
+  }
+  candidate *cur = &trial[2 * n];
+  const lhd_optimize_front_point *start = &out->front[out->best];
+  memcpy(cur->u, start->point.u, sizeof cur->u);
+  cur->design = start->design;
+  int status = LHD_OK;
+  if (out->td.verified[out->best]) {
+    cur->td = out->td.front[out->best];
+  } else {
+    const double *x0 = cur->design.x;
+    status = lhd_shock_evaluate(study, td, p, &x0, 1, control, &cur->td);
+    r->designs++;
+    r->runs += cur->td.runs;
+  }
+  rank(p, cur);
+  r->polished = 1;
+  r->polish_start = cur->design;
+  r->polish_start_td = cur->td;
+  double step = td->polish_step, tol = settings->feasibility_tol;
+  while (!status && step >= td->polish_min_step &&
+         r->polish_evaluations < td->polish_max_evaluations &&
+         !(control->stop && *control->stop)) {
+    size_t m = 0; /* the neighbours to simulate, in poll order */
+    for (size_t k = 0; k < 2 * n; k++) {
+      candidate *c = &trial[m];
+      size_t i = k / 2;
+      memcpy(c->u, cur->u, sizeof c->u);
+      c->u[i] = fmin(hi[i], fmax(lo[i], cur->u[i] + (k % 2 ? -step : step) * (hi[i] - lo[i])));
+      if (c->u[i] == cur->u[i]) continue; /* on the bound already */
+      lhd_design_from_scaled(p, c->u, c->design.x);
+      lhd_design_evaluate(p, c->design.x, &c->design.eval, NULL, NULL);
+      c->design.feasible = !c->design.eval.status && fd_violation(p, &c->design.eval) <= tol;
+      /* a neighbour the frequency domain already rules out cannot beat a feasible design */
+      if (c->design.eval.status || (cur->violation <= tol && !c->design.feasible)) continue;
+      if (r->polish_evaluations + m >= td->polish_max_evaluations) break;
+      xs[m++] = c->design.x;
+    }
+    if (m) status = lhd_shock_evaluate(study, td, p, xs, m, control, tds);
+    size_t best = m;
+    for (size_t k = 0; k < m && !status; k++) {
+      trial[k].td = tds[k];
+      rank(p, &trial[k]);
+      r->runs += tds[k].runs;
+      if (better(&trial[k], best < m ? &trial[best] : cur, tol)) best = k;
+    }
+    r->polish_evaluations += m;
+    r->designs += m;
+    if (best < m) {
+      *cur = trial[best];
+      r->polish_moves++;
+    } else {
+      step *= 0.5;
+    }
+  }
+  r->polish_final_step = step;
+  r->polish_result = cur->design;
+  r->polish_result_td = cur->td;
+  r->polish_feasible = cur->violation <= tol;
+  free(trial);
+  free(xs);
+  free(tds);
+  return status;
+}
+
+/* Simulate the baseline and the front's designs as `verify` says, then polish. */
+static int time_domain(const lhd_study *study, const lhd_optimization *opt,
+                       const lhd_design_problem *p, const lhd_opt_settings *settings,
+                       const lhd_run_control *control, lhd_optimize_run_result *out) {
+  const lhd_time_domain *td = &opt->time_domain;
+  lhd_optimize_time_domain *r = &out->td;
+  double started = now_s();
+  r->present = 1;
+  r->front = calloc(out->n_front + 1, sizeof *r->front);
+  r->verified = calloc(out->n_front + 1, 1);
+  const double **xs = calloc(out->n_front + 1, sizeof *xs);
+  lhd_shock_metrics *m = calloc(out->n_front + 1, sizeof *m);
+  int status = r->front && r->verified && xs && m ? LHD_OK : LHD_ENOMEM;
+  size_t n = 0;
+  if (!status) xs[n++] = NULL; /* the baseline */
+  for (size_t i = 0; !status && i < out->n_front; i++)
+    if (td->verify == LHD_SHOCK_VERIFY_PARETO ||
+        (td->verify == LHD_SHOCK_VERIFY_BEST && i == out->best))
+      xs[n++] = out->front[i].design.x;
+  if (!status) status = lhd_shock_evaluate(study, td, p, xs, n, control, m);
+  for (size_t i = 0, k = 1; !status && i < out->n_front; i++)
+    if (k < n && xs[k] == out->front[i].design.x) {
+      r->front[i] = m[k++];
+      r->verified[i] = 1;
+    }
+  if (!status) {
+    r->baseline = m[0];
+    r->designs = n;
+    for (size_t k = 0; k < n; k++) r->runs += m[k].runs;
+  }
+  free(xs);
+  free(m);
+  if (!status && td->polish_max_evaluations > 0 && out->best < out->n_front)
+    status = polish(study, opt, p, settings, control, out);
+  r->elapsed_s = now_s() - started;
+  return status;
+}
+
 int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
                      const lhd_optimize_run_options *options, lhd_optimize_run_result *out,
                      lhd_diag *diag) {
@@ -232,6 +394,11 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
   status = evaluate_front(p, tol, pts, n_pts, out, diag);
   free(pts);
   if (status) goto fail;
+  if (opt->time_domain.present && !out->interrupted &&
+      (status = time_domain(study, opt, p, &settings, &options->control, out))) {
+    lhd_diag_set(diag, "time domain: %s", lhd_strerror(status));
+    goto fail;
+  }
   return LHD_OK;
 fail:
   lhd_optimize_run_result_free(out);
@@ -244,5 +411,7 @@ void lhd_optimize_run_result_free(lhd_optimize_run_result *r) {
   free(r->front);
   lhd_ensemble_result_free(&r->baseline_scenarios);
   lhd_ensemble_result_free(&r->best_scenarios);
+  free(r->td.front);
+  free(r->td.verified);
   memset(r, 0, sizeof *r);
 }

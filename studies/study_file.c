@@ -262,7 +262,7 @@ int lhd_study_file_load(const char *path, lhd_study *out, lhd_diag *diag) {
   static const char *const keys[] = {"name", "description", "vehicle", "ensemble", "source",
                                      "design", "constraints", "objectives", "optimizer", "doe",
                                      "sensitivity", "retrofit", "simulation", "operators",
-                                     "operator_objective", "calibration", NULL};
+                                     "operator_objective", "calibration", "time_domain", NULL};
   static const char *const ensemble_keys[] = {"scenarios", "road_model", NULL};
   static const char *const model_keys[] = {"n_min", "coherence", "coherence_cutoff", NULL};
   lhd_yaml_reader r;

@@ -26,7 +26,8 @@ static const char usage_text[] =
     "second objective by an epsilon-constraint sweep (docs/optimization.md).\n\n"
     "  --out DIR    output directory (default out/<study name>): pareto.csv, best.csv,\n"
     "               history.csv, summary.json, best-vehicle.yaml (the vehicle file with the\n"
-    "               best design applied)\n"
+    "               best design applied), polished.csv (the time-domain polish, when the\n"
+    "               study's time_domain section has one)\n"
     "  --threads N  OpenMP threads across scenarios (results do not depend on N)\n"
     "  --seed S     seed of the start points and of NLopt's random numbers (default: the\n"
     "               study's optimizer.seed)\n"
@@ -104,6 +105,41 @@ static void axes_cells(lhd_table *t, const lhd_design_problem *p, const lhd_desi
   if (pop->n) lhd_table_number(t, ok ? pop->operators[e->governing_operator].mass_kg : NAN);
 }
 
+/* The time-domain columns of pareto.csv and polished.csv (only with a time_domain section):
+ * the day's metrics, each end_stop_impacts constraint's count, td_feasible and td_status. A
+ * design that was not simulated (verify: best) has empty cells and status not_simulated; one
+ * whose run failed has empty cells and the error's name. */
+static void td_columns(lhd_table *t, const lhd_design_problem *p) {
+  static const lhd_table_column_spec cols[] = {
+      {"td_a8", "m_per_s2"},    {"td_vdv8", "m_per_s1_75"}, {"td_mtvv", "m_per_s2"},
+      {"td_dzd", "m_per_s2"},   {"td_sd", "mpa"},           {"td_end_stop_impacts", "per_day"},
+      {NULL, NULL}};
+  lhd_table_columns(t, cols);
+  for (size_t j = 0; j < p->n_constraints; j++)
+    if (p->constraints[j].kind == LHD_CONSTRAINT_END_STOP_IMPACTS) {
+      char name[LHD_COLUMN_MAX + 8];
+      snprintf(name, sizeof name, "td_%s", p->constraints[j].name);
+      lhd_table_column(t, name, "per_day");
+    }
+  lhd_table_column(t, "td_feasible", NULL);
+  lhd_table_column(t, "td_status", NULL);
+}
+
+/* feasible: the design's frequency-domain feasibility (end_stop_impacts surrogates aside). */
+static void td_cells(lhd_table *t, const lhd_design_problem *p, const lhd_shock_metrics *m,
+                     int simulated, int fd_feasible, double tol) {
+  int ok = simulated && m->status == LHD_OK;
+  const double v[6] = {m->a8_m_s2,  m->vdv8_m_s175, m->mtvv_m_s2,
+                       m->dzd_m_s2, m->sd_mpa,      m->impacts_per_day};
+  for (int k = 0; k < 6; k++) ok ? lhd_table_number(t, v[k]) : lhd_table_missing(t);
+  for (size_t j = 0; j < p->n_constraints; j++)
+    if (p->constraints[j].kind == LHD_CONSTRAINT_END_STOP_IMPACTS)
+      ok ? lhd_table_number(t, m->constraint_per_day[j]) : lhd_table_missing(t);
+  if (ok) lhd_table_integer(t, fd_feasible && lhd_shock_violation(p, m) <= tol);
+  else lhd_table_missing(t);
+  lhd_table_text(t, !simulated ? "not_simulated" : ok ? "ok" : lhd_strerror_name(m->status));
+}
+
 /* Write a built table and free it. */
 static int write_table(lhd_table *t, FILE *out) {
   int status = lhd_table_write_csv(t, out);
@@ -123,6 +159,8 @@ static int write_pareto(FILE *out, const void *ctx) {
       {NULL, NULL}};
   lhd_table_columns(&t, tail);
   axes_columns(&t, p);
+  const lhd_optimize_time_domain *td = &res->run->td;
+  if (td->present) td_columns(&t, p);
   for (size_t i = 0; i < res->run->n_front; i++) {
     const lhd_optimize_front_point *fp = &res->run->front[i];
     lhd_table_row(&t);
@@ -133,6 +171,41 @@ static int write_pareto(FILE *out, const void *ctx) {
     lhd_table_text(&t, lhd_opt_code_name(fp->point.nlopt_code));
     lhd_table_integer(&t, (long long)fp->point.evaluations);
     axes_cells(&t, p, &fp->design.eval);
+    if (td->present)
+      td_cells(&t, p, &td->front[i], td->verified[i], fp->design.feasible,
+               res->opt->settings.feasibility_tol);
+  }
+  return write_table(&t, out);
+}
+
+/* polished.csv: the polish's start (the best front design) and its result, each with its
+ * frequency-domain values and its time-domain metrics. */
+static int write_polished(FILE *out, const void *ctx) {
+  const results *res = ctx;
+  const lhd_design_problem *p = &res->opt->problem;
+  const lhd_optimize_time_domain *td = &res->run->td;
+  double tol = res->opt->settings.feasibility_tol;
+  lhd_table t;
+  lhd_table_init(&t);
+  lhd_table_column(&t, "design", NULL);
+  design_columns(&t, p, 1);
+  lhd_table_column(&t, "feasible", NULL);
+  axes_columns(&t, p);
+  td_columns(&t, p);
+  lhd_table_column(&t, "polish_evaluations", NULL);
+  lhd_table_column(&t, "polish_moves", NULL);
+  const lhd_optimize_design *d[2] = {&td->polish_start, &td->polish_result};
+  const lhd_shock_metrics *m[2] = {&td->polish_start_td, &td->polish_result_td};
+  static const char *const labels[2] = {"start", "polished"};
+  for (int k = 0; k < 2; k++) {
+    lhd_table_row(&t);
+    lhd_table_text(&t, labels[k]);
+    design_cells(&t, p, d[k]->x, &d[k]->eval, 1);
+    lhd_table_integer(&t, d[k]->feasible);
+    axes_cells(&t, p, &d[k]->eval);
+    td_cells(&t, p, m[k], 1, d[k]->feasible, tol);
+    lhd_table_integer(&t, k ? (long long)td->polish_evaluations : 0);
+    lhd_table_integer(&t, k ? (long long)td->polish_moves : 0);
   }
   return write_table(&t, out);
 }
@@ -286,6 +359,95 @@ static void json_design(lhd_json *json, const lhd_design_problem *p,
   lhd_json_object_end(json);
 }
 
+/* One design's time-domain metrics (null when not simulated or failed, with its status). */
+static void json_td_metrics(lhd_json *json, const lhd_design_problem *p,
+                            const lhd_shock_metrics *m, int simulated) {
+  if (!simulated || m->status) {
+    lhd_json_object_begin(json);
+    lhd_json_key(json, "status");
+    lhd_json_string(json, !simulated ? "not_simulated" : lhd_strerror_name(m->status));
+    lhd_json_key(json, "reason");
+    if (simulated) lhd_json_string(json, m->reason.text);
+    else lhd_json_null(json);
+    lhd_json_object_end(json);
+    return;
+  }
+  lhd_json_object_begin(json);
+  lhd_json_key(json, "status");
+  lhd_json_string(json, "ok");
+  static const char *const keys[6] = {"a8_m_per_s2",  "vdv8_m_per_s1_75", "mtvv_m_per_s2",
+                                      "dzd_m_per_s2", "sd_mpa", "end_stop_impacts_per_day"};
+  const double v[6] = {m->a8_m_s2,  m->vdv8_m_s175, m->mtvv_m_s2,
+                       m->dzd_m_s2, m->sd_mpa,      m->impacts_per_day};
+  for (int k = 0; k < 6; k++) {
+    lhd_json_key(json, keys[k]);
+    lhd_json_number(json, v[k]);
+  }
+  lhd_json_key(json, "end_stop_impacts_constraints_per_day");
+  lhd_json_object_begin(json);
+  for (size_t j = 0; j < p->n_constraints; j++)
+    if (p->constraints[j].kind == LHD_CONSTRAINT_END_STOP_IMPACTS) {
+      lhd_json_key(json, p->constraints[j].name);
+      lhd_json_number(json, m->constraint_per_day[j]);
+    }
+  lhd_json_object_end(json);
+  lhd_json_object_end(json);
+}
+
+/* summary.json's time_domain: the set-up, what it cost, the baseline, the best front design,
+ * the polish. */
+static void json_time_domain(lhd_json *json, const results *res) {
+  const lhd_design_problem *p = &res->opt->problem;
+  const lhd_time_domain *spec = &res->opt->time_domain;
+  const lhd_optimize_run_result *run = res->run;
+  const lhd_optimize_time_domain *td = &run->td;
+  lhd_json_key(json, "time_domain");
+  lhd_json_object_begin(json);
+  lhd_json_key(json, "scenarios");
+  lhd_json_array_begin(json);
+  for (size_t s = 0; s < spec->n_scenarios; s++)
+    lhd_json_string(json, p->ensemble->scenarios[spec->scenarios[s]].name);
+  lhd_json_array_end(json);
+  lhd_json_key(json, "duration_s");
+  lhd_json_number(json, spec->duration_s);
+  lhd_json_key(json, "seeds");
+  lhd_json_array_begin(json);
+  for (size_t k = 0; k < spec->n_seeds; k++) lhd_json_integer(json, (long long)spec->seeds[k]);
+  lhd_json_array_end(json);
+  lhd_json_key(json, "designs");
+  lhd_json_integer(json, (long long)td->designs);
+  lhd_json_key(json, "runs");
+  lhd_json_integer(json, (long long)td->runs);
+  lhd_json_key(json, "elapsed_s");
+  lhd_json_number(json, td->elapsed_s);
+  lhd_json_key(json, "baseline");
+  json_td_metrics(json, p, &td->baseline, 1);
+  lhd_json_key(json, "best");
+  if (run->best < run->n_front)
+    json_td_metrics(json, p, &td->front[run->best], td->verified[run->best]);
+  else lhd_json_null(json);
+  lhd_json_key(json, "polished");
+  if (td->polished) {
+    lhd_optimize_design d = td->polish_result;
+    d.feasible = td->polish_feasible;
+    lhd_json_object_begin(json);
+    lhd_json_key(json, "design");
+    json_design(json, p, &d);
+    lhd_json_key(json, "time_domain");
+    json_td_metrics(json, p, &td->polish_result_td, 1);
+    lhd_json_key(json, "evaluations");
+    lhd_json_integer(json, (long long)td->polish_evaluations);
+    lhd_json_key(json, "moves");
+    lhd_json_integer(json, (long long)td->polish_moves);
+    lhd_json_key(json, "final_step");
+    lhd_json_number(json, td->polish_final_step);
+    lhd_json_object_end(json);
+  } else {
+    lhd_json_null(json);
+  }
+  lhd_json_object_end(json);
+}
+
 static int write_summary(FILE *out, const void *ctx) {
   const results *res = ctx;
   const lhd_design_problem *p = &res->opt->problem;
@@ -325,6 +487,7 @@ static int write_summary(FILE *out, const void *ctx) {
   lhd_json_key(&json, "best_nlopt_result");
   if (have) lhd_json_string(&json, lhd_opt_code_name(run->front[run->best].point.nlopt_code));
   else lhd_json_null(&json);
+  if (run->td.present) json_time_domain(&json, res);
   lhd_json_object_end(&json);
   return lhd_json_finish(&json);
 }
@@ -347,6 +510,51 @@ static void print_operators(const lhd_design_problem *p, const lhd_design_eval *
     }
     printf("%s\n", be && j == be->governing_operator ? "   (governs the best design)" : "");
   }
+}
+
+/* One line of time-domain metrics. */
+static void print_td_line(const char *label, const lhd_shock_metrics *m) {
+  if (m->status) {
+    printf("  %-10s %s: %s\n", label, lhd_strerror_name(m->status), m->reason.text);
+    return;
+  }
+  printf("  %-10s A(8) %.3f, VDV(8) %.2f, MTVV %.3f, Dzd %.3g m/s^2, Sd %.3g MPa, %.4g end-stop "
+         "impacts a day\n",
+         label, m->a8_m_s2, m->vdv8_m_s175, m->mtvv_m_s2, m->dzd_m_s2, m->sd_mpa,
+         m->impacts_per_day);
+}
+
+/* The time-domain verification and polish, when the study has them. */
+static void print_time_domain(const results *res) {
+  const lhd_optimize_run_result *run = res->run;
+  const lhd_optimize_time_domain *td = &run->td;
+  const lhd_time_domain *spec = &res->opt->time_domain;
+  if (!td->present) return;
+  printf("\ntime domain (%zu scenarios x %zu seeds x %.3g s; %zu designs, %zu runs in %.1f s, "
+         "%.2f s a design):\n",
+         spec->n_scenarios, spec->n_seeds, spec->duration_s, td->designs, td->runs,
+         td->elapsed_s, td->designs ? td->elapsed_s / (double)td->designs : 0.0);
+  print_td_line("baseline", &td->baseline);
+  if (run->best < run->n_front && td->verified[run->best])
+    print_td_line("best", &td->front[run->best]);
+  size_t verified = 0, feasible = 0;
+  for (size_t i = 0; i < run->n_front; i++)
+    if (td->verified[i] && !td->front[i].status) {
+      verified++;
+      feasible += lhd_shock_violation(&res->opt->problem, &td->front[i]) <=
+                  res->opt->settings.feasibility_tol;
+    }
+  printf("  front: %zu of %zu designs simulated, %zu hold the end-stop constraints in the "
+         "time domain\n", verified, run->n_front, feasible);
+  if (!td->polished) return;
+  const lhd_design_problem *p = &res->opt->problem;
+  print_td_line("polished", &td->polish_result_td);
+  printf("  polish: %zu designs simulated, %zu moves, final step %.3g of the range; %s\n",
+         td->polish_evaluations, td->polish_moves, td->polish_final_step,
+         td->polish_feasible ? "feasible" : "NOT feasible (polished.csv)");
+  for (size_t i = 0; i < p->n_vars; i++)
+    printf("    %-30s %14.6g -> %14.6g\n", p->vars[i].column, td->polish_start.x[i],
+           td->polish_result.x[i]);
 }
 
 /* The recommendation on stdout: baseline beside best, then the front's extent. */
@@ -397,6 +605,7 @@ static void print_report(const results *res, const char *out_dir) {
       printf("note: %s is on its %s bound: the bound, not the physics, stops the search there\n",
              p->vars[i].column, side < 0 ? "lower" : "upper");
   }
+  print_time_domain(res);
   if (p->n_objectives == 1) printf("one objective, no Pareto front; files in %s/\n", out_dir);
   else printf("Pareto front: %zu non-dominated designs; files in %s/\n", run->n_front, out_dir);
 }
@@ -495,6 +704,8 @@ int lhd_cmd_optimize(int argc, char **argv) {
       cli_stage_file(od, "optimize", "history.csv", write_history, &res) ||
       cli_stage_file(od, "optimize", "best.csv", write_best, &res) ||
       cli_stage_file(od, "optimize", "summary.json", write_summary, &res) ||
+      (run.td.polished &&
+       cli_stage_file(od, "optimize", "polished.csv", write_polished, &res)) ||
       (run.best < run.n_front &&
        cli_stage_file(od, "optimize", "best-vehicle.yaml", write_best_vehicle, &res))) {
     lhd_output_dir_abort(od);
@@ -511,6 +722,7 @@ int lhd_cmd_optimize(int argc, char **argv) {
   if (report && cli_report_after("optimize", out_dir)) exit_code = LHD_EXIT_FAILURE;
 done:
   lhd_optimize_run_result_free(&run);
+  lhd_optimization_free(&opt);
   lhd_study_free(&st);
   return exit_code;
 }
