@@ -558,70 +558,145 @@ static int static_constraint(load_cases *lc, const lhd_ensemble *ens, const lhd_
   return LHD_OK;
 }
 
-/* Most load cases whose impact-rate derivatives are analytic (more: finite differences). */
-#define IMPACT_LOAD_CASES_MAX 8
+/* The travel-rate probe of an end_stop_impacts constraint (Rice's formula needs the r.m.s.
+ * of the travel's rate, which the response does not give): a Maxwell element of time constant
+ * RATE_PROBE_TAU - a spring k_p to body b in series with a damper c_p = k_p tau to body a,
+ * joined at a probe body of mass m_p with one DOF along the axis - whose spring deflection y is
+ * a constraint output. Below 1 / tau, y = tau (the travel's rate) to O((w tau)^2)
+ * (6e-4 at 20 Hz); c_p is 1e-4 of the connection's own damping, so the probe takes no
+ * noticeable force; m_p = c_p tau / 10 puts the probe's two real poles near -5.6e3 and
+ * -4.4e4 1/s, far above the vehicle's modes and without an oscillating mode of its own. */
+#define RATE_PROBE_TAU 2e-4           /* s */
+#define RATE_PROBE_DAMPING_SHARE 1e-4 /* c_p / the connection's c (at least 10 N s/m) */
+#define RATE_PROBE_PREFIX "lhd_rate_probe_"
 
-/* What the derivative of an end_stop_impacts constraint needs beyond the travels' (filled by
- * impact_constraint): per load case the group's own mode and the weight W_l = sum 3600 h E of
- * its scenarios and connections, so that d N = sum_l W_l d nu0_l + (the travels' part). */
-typedef struct {
-  size_t mode[IMPACT_LOAD_CASES_MAX];
-  double weight[IMPACT_LOAD_CASES_MAX];
-} impact_modes;
+/* The probe connection (its spring) of connection i along dir: "lhd_rate_probe_<i><axis>". */
+static void rate_probe_name(size_t i, int dir, char *buf, size_t size) {
+  snprintf(buf, size, RATE_PROBE_PREFIX "%zu%s", i, lhd_dof_name(dir));
+}
+
+/* 1 when the problem has an end_stop_impacts constraint (its vehicles carry rate probes). */
+static int needs_rate_probes(const lhd_design_problem *p) {
+  for (size_t j = 0; j < p->n_constraints; j++)
+    if (p->constraints[j].kind == LHD_CONSTRAINT_END_STOP_IMPACTS) return 1;
+  return 0;
+}
+
+/* Add to v (owned) a rate probe for every connection and axis an end_stop_impacts constraint
+ * reads. Errors: LHD_ENOMEM, LHD_EINVAL (a road contact). */
+static int add_rate_probes(const lhd_design_problem *p, lhd_vehicle *v) {
+  size_t n_conn = v->n_connections;
+  for (size_t j = 0; j < p->n_constraints; j++) {
+    const lhd_constraint *c = &p->constraints[j];
+    if (c->kind != LHD_CONSTRAINT_END_STOP_IMPACTS) continue;
+    for (size_t i = 0; i < n_conn; i++) {
+      if (strcmp(v->connections[i].param, c->target)) continue;
+      char name[LHD_NAME_MAX];
+      rate_probe_name(i, c->direction, name, sizeof name);
+      int have = 0;
+      for (size_t k = n_conn; k < v->n_connections && !have; k++)
+        have = !strcmp(v->connections[k].name, name);
+      if (have) continue; /* two constraints on the same travel share a probe */
+      if (v->connections[i].body_b == LHD_ROAD) return LHD_EINVAL;
+      lhd_body *bodies = realloc(v->bodies, (v->n_bodies + 1) * sizeof *bodies);
+      if (!bodies) return LHD_ENOMEM;
+      v->bodies = bodies;
+      lhd_connection *conns = realloc(v->connections, (v->n_connections + 2) * sizeof *conns);
+      if (!conns) return LHD_ENOMEM;
+      v->connections = conns;
+      const lhd_connection *con = &conns[i];
+      double cp = RATE_PROBE_DAMPING_SHARE * fmax(con->c[c->direction], 10.0);
+      double mp = cp * RATE_PROBE_TAU / 10.0;
+      lhd_body *probe = &bodies[v->n_bodies];
+      memset(probe, 0, sizeof *probe);
+      snprintf(probe->name, sizeof probe->name, "%s", name);
+      probe->mass_kg = mp;
+      for (int a = 0; a < 3; a++) {
+        probe->inertia_kg_m2[a][a] = mp;
+        probe->cg_m[a] = con->point_b_m[a];
+      }
+      probe->dof_mask = 1u << c->direction;
+      lhd_connection *spring = &conns[v->n_connections], *damper = spring + 1;
+      memset(spring, 0, 2 * sizeof *spring);
+      snprintf(spring->name, sizeof spring->name, "%s", name);
+      snprintf(spring->param, sizeof spring->param, "%s", name);
+      snprintf(damper->name, sizeof damper->name, "%.50s_damper", name);
+      snprintf(damper->param, sizeof damper->param, "%.50s_damper", name);
+      spring->body_a = damper->body_a = (int)v->n_bodies;
+      spring->body_b = con->body_b;
+      damper->body_b = con->body_a;
+      memcpy(spring->point_a_m, con->point_b_m, sizeof spring->point_a_m);
+      memcpy(spring->point_b_m, con->point_b_m, sizeof spring->point_b_m);
+      memcpy(damper->point_a_m, con->point_a_m, sizeof damper->point_a_m);
+      memcpy(damper->point_b_m, con->point_a_m, sizeof damper->point_b_m);
+      spring->k[c->direction] = cp / RATE_PROBE_TAU;
+      damper->c[c->direction] = cp;
+      v->n_bodies++;
+      v->n_connections += 2;
+    }
+  }
+  return LHD_OK;
+}
+
+/* The output of connection `name`'s deflection along dir in r, or r->n_outputs. */
+static size_t output_of(const lhd_vehicle *v, const lhd_ensemble_result *r, const char *name,
+                        int dir) {
+  for (size_t o = 0; o < r->n_outputs; o++)
+    if (r->outputs[o].kind == LHD_OUTPUT_DEFLECTION && r->outputs[o].direction == dir &&
+        !strcmp(v->connections[r->outputs[o].connection].name, name))
+      return o;
+  return r->n_outputs;
+}
 
 /* The expected end-stop impacts per day of constraint c (Rice, lhd_design_problem.h) on the
- * ensemble result r of vehicle v, minus the allowed number, in *g. With n_params > 0 (r carries
- * derivatives), also the part of dg/d theta_p that comes through the r.m.s. travels
- * (dg_sigma[p]) and, in *im, what the part through nu0 needs. */
-static int impact_constraint(load_cases *lc, const lhd_ensemble_result *r,
+ * ensemble result r of vehicle v (its rate probes in), minus the allowed number, in *g:
+ * N = sum 3600 h (sigma_v / 2 pi sigma) E, E = sum over both stops of exp(-b^2 / 2 sigma^2).
+ * With n_params > 0 (r carries derivatives) also dg[p] through the r.m.s. travels and rates. */
+static int impact_constraint(const lhd_vehicle *v, const lhd_ensemble_result *r,
                              const lhd_ensemble *ens, const lhd_constraint *c, double *g,
-                             size_t n_params, double *dg_sigma, impact_modes *im,
-                             lhd_diag *diag) {
-  const lhd_vehicle *v = lc->v;
+                             size_t n_params, double *dg, lhd_diag *diag) {
   size_t ns = r->n_scenarios, no = r->n_outputs;
   double total = 0.0;
   int found = 0;
-  for (size_t q = 0; q < n_params; q++) dg_sigma[q] = 0.0;
-  for (size_t l = 0; l < lc->n; l++) {
-    if (!load_case_used(ens, l)) continue;
-    const lhd_model *model;
-    const lhd_modes *modes;
-    size_t mode = 0;
-    int status = load_case_get(lc, l, &model, &modes, 0, diag);
-    if (!status) status = group_mode(model, modes, v, c->target, c->direction, &mode, diag);
-    if (status) return status;
-    double nu0 = modes->freq_hz[mode], weight = 0.0;
-    for (size_t o = 0; o < no; o++) {
-      const lhd_output *out = &r->outputs[o];
-      if (!is_travel_output(v, out, c->target, c->direction)) continue;
-      double half = 0.5 * v->connections[out->connection].stroke_m;
-      double b[2] = {c->compression_m > 0 ? c->compression_m : half,
-                     c->extension_m > 0 ? c->extension_m : half};
-      if (!(b[0] > 0 && b[1] > 0)) {
-        lhd_diag_set(diag, "connection %s has no stroke: give compression and extension",
-                     v->connections[out->connection].name);
-        return LHD_EINVAL;
-      }
-      found = 1;
-      for (size_t s = 0; s < ns; s++) {
-        if (ens->scenarios[s].load_case != l) continue;
-        double sigma = r->output_rms[s * no + o], day_s = 3600.0 * ens->scenarios[s].hours;
-        if (!(sigma > 0)) continue; /* a travel that does not move never reaches a stop */
-        double e = 0.0, de = 0.0;   /* sum of exp(-b^2 / 2 sigma^2) and its d / d sigma */
-        for (int k = 0; k < 2; k++) {
-          double x = b[k] / sigma, ek = exp(-0.5 * x * x);
-          e += ek;
-          de += ek * x * x / sigma;
-        }
-        total += day_s * nu0 * e;
-        weight += day_s * e;
-        for (size_t q = 0; q < n_params; q++)
-          dg_sigma[q] += day_s * nu0 * de * r->d_output_rms[(q * ns + s) * no + o];
-      }
+  for (size_t q = 0; q < n_params; q++) dg[q] = 0.0;
+  for (size_t o = 0; o < no; o++) {
+    const lhd_output *out = &r->outputs[o];
+    if (!is_travel_output(v, out, c->target, c->direction)) continue;
+    const lhd_connection *con = &v->connections[out->connection];
+    char name[LHD_NAME_MAX];
+    rate_probe_name((size_t)out->connection, c->direction, name, sizeof name);
+    size_t po = output_of(v, r, name, c->direction);
+    if (po == no) {
+      lhd_diag_set(diag, "no travel-rate probe on %s", con->name);
+      return LHD_EINVAL;
     }
-    if (im && l < IMPACT_LOAD_CASES_MAX) {
-      im->mode[l] = mode;
-      im->weight[l] = weight;
+    double half = 0.5 * con->stroke_m;
+    double b[2] = {c->compression_m > 0 ? c->compression_m : half,
+                   c->extension_m > 0 ? c->extension_m : half};
+    if (!(b[0] > 0 && b[1] > 0)) {
+      lhd_diag_set(diag, "connection %s has no stroke: give compression and extension",
+                   con->name);
+      return LHD_EINVAL;
+    }
+    found = 1;
+    for (size_t s = 0; s < ns; s++) {
+      double sigma = r->output_rms[s * no + o], sv = r->output_rms[s * no + po] / RATE_PROBE_TAU;
+      double day_s = 3600.0 * ens->scenarios[s].hours;
+      if (!(sigma > 0)) continue; /* a travel that does not move never reaches a stop */
+      double e = 0.0, de = 0.0;   /* sum of exp(-b^2 / 2 sigma^2) and its d / d sigma */
+      for (int k = 0; k < 2; k++) {
+        double x = b[k] / sigma, ek = exp(-0.5 * x * x);
+        e += ek;
+        de += ek * x * x / sigma;
+      }
+      double nu0 = sv / (2.0 * LHD_PI * sigma); /* mean zero up-crossings per second */
+      total += day_s * nu0 * e;
+      for (size_t q = 0; q < n_params; q++) {
+        double ds = r->d_output_rms[(q * ns + s) * no + o];
+        double dsv = r->d_output_rms[(q * ns + s) * no + po] / RATE_PROBE_TAU;
+        double dnu0 = (dsv - nu0 * 2.0 * LHD_PI * ds) / (2.0 * LHD_PI * sigma);
+        dg[q] += day_s * (dnu0 * e + nu0 * de * ds);
+      }
     }
   }
   if (!found) return LHD_EINVAL;
@@ -678,7 +753,6 @@ typedef struct {
                                                       the variable's unit (health factors in) */
   double dc[2 * LHD_DESIGN_COMPONENTS_MAX][LHD_OPT_MAX_VARIABLES]; /* the objectives'
                                                       components (lhd_design_components) */
-  impact_modes impacts[LHD_OPT_MAX_CONSTRAINTS];   /* end_stop_impacts: the nu0 part's inputs */
   int valid;                                       /* every derivative was had */
 } vehicle_tangent;
 
@@ -696,6 +770,10 @@ static int output_needed(const lhd_output *o, void *user) {
     const lhd_constraint *c = &p->constraints[j];
     if ((c->kind == LHD_CONSTRAINT_TRAVEL || c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS) &&
         is_travel_output(v, o, c->target, c->direction))
+      return 1;
+    if (c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS && o->kind == LHD_OUTPUT_DEFLECTION &&
+        !strncmp(v->connections[o->connection].name, RATE_PROBE_PREFIX,
+                 strlen(RATE_PROBE_PREFIX)))
       return 1;
     if (c->kind == LHD_CONSTRAINT_TYRE_LIFT_OFF && o->kind == LHD_OUTPUT_TYRE_LOAD) return 1;
   }
@@ -817,8 +895,7 @@ static int model_constraint_derivatives(const lhd_design_problem *p, load_cases 
   for (size_t j = 0; j < p->n_constraints; j++)
     any |= p->constraints[j].kind == LHD_CONSTRAINT_STATIC_DEFLECTION ||
            p->constraints[j].kind == LHD_CONSTRAINT_FREQUENCY_BAND ||
-           p->constraints[j].kind == LHD_CONSTRAINT_DAMPING_RATIO ||
-           p->constraints[j].kind == LHD_CONSTRAINT_END_STOP_IMPACTS;
+           p->constraints[j].kind == LHD_CONSTRAINT_DAMPING_RATIO;
   active_mode at[LHD_OPT_MAX_CONSTRAINTS];
   memset(at, 0, sizeof at);
   int status = LHD_OK;
@@ -837,27 +914,9 @@ static int model_constraint_derivatives(const lhd_design_problem *p, load_cases 
     double span = t->param[q].span;
     for (size_t j = 0; j < p->n_constraints && !status; j++) {
       const lhd_constraint *c = &p->constraints[j];
-      if (c->kind == LHD_CONSTRAINT_TRAVEL || c->kind == LHD_CONSTRAINT_TYRE_LIFT_OFF) continue;
-      if (c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS) {
-        /* the nu0 part: each load case's own-mode frequency by its eigenvalue's sensitivity */
-        for (size_t l = 0; l < lc->n && !status; l++) {
-          if (!load_case_used(p->ensemble, l)) continue;
-          const lhd_model *ml, *ml_lo, *ml_hi;
-          const lhd_modes *modes;
-          status = load_case_get(lc, l, &ml, &modes, 0, NULL);
-          if (!status) status = load_case_get(&lo, l, &ml_lo, NULL, 0, NULL);
-          if (!status) status = load_case_get(&hi, l, &ml_hi, NULL, 0, NULL);
-          if (status) break;
-          size_t mode = t->impacts[j].mode[l];
-          const double *phi = modes->shape + mode * modes->n;
-          double w = 2.0 * LHD_PI * modes->freq_hz[mode], k_lo, k_hi, m_l, m_h;
-          locked_forms(ml_lo, phi, &k_lo, &m_l);
-          locked_forms(ml_hi, phi, &k_hi, &m_h);
-          double dlambda = (k_hi - k_lo - w * w * (m_h - m_l)) / span;
-          t->dg[j][q] += t->impacts[j].weight[l] * dlambda / (2.0 * w * 2.0 * LHD_PI);
-        }
+      if (c->kind == LHD_CONSTRAINT_TRAVEL || c->kind == LHD_CONSTRAINT_TYRE_LIFT_OFF ||
+          c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS)
         continue;
-      }
       const lhd_model *m = NULL, *m_lo = NULL, *m_hi = NULL;
       const lhd_modes *modes = NULL;
       if (c->kind != LHD_CONSTRAINT_STATIC_DEFLECTION) {
@@ -971,11 +1030,8 @@ static int evaluate_vehicle(const lhd_design_problem *p, const lhd_vehicle *vp,
       break;
     case LHD_CONSTRAINT_END_STOP_IMPACTS: {
       int with_t = t && t->valid;
-      if (with_t && lc.n > IMPACT_LOAD_CASES_MAX) t->valid = with_t = 0;
-      double dg_sigma[LHD_OPT_MAX_VARIABLES];
-      status = impact_constraint(&lc, &r, ens, c, &out->g[j], with_t ? t->n : 0, dg_sigma,
-                                 with_t ? &t->impacts[j] : NULL, diag);
-      for (size_t q = 0; with_t && !status && q < t->n; q++) t->dg[j][q] = dg_sigma[q];
+      status = impact_constraint(&v, &r, ens, c, &out->g[j], with_t ? t->n : 0, t ? t->dg[j] : NULL,
+                                 diag);
       /* of order one at one impact a day when none are allowed */
       out->g_scale[j] = fmax(c->impacts_per_day, 1.0);
       break;
@@ -1092,6 +1148,15 @@ static void perturbed_free(perturbed_designs *pd) {
   pd->n = 0;
 }
 
+/* The vehicle a design is evaluated on: design x applied and, for an end_stop_impacts
+ * constraint, the rate probes added. */
+static int evaluated_vehicle(const lhd_design_problem *p, const double *x, lhd_vehicle *out) {
+  int status = lhd_design_apply(p, x, out);
+  if (!status && needs_rate_probes(p) && (status = add_rate_probes(p, out)))
+    lhd_vehicle_free(out);
+  return status;
+}
+
 static int perturbed_build(const lhd_design_problem *p, const double *x, perturbed_designs *pd) {
   memset(pd, 0, sizeof *pd);
   int status = LHD_OK;
@@ -1102,10 +1167,10 @@ static int perturbed_build(const lhd_design_problem *p, const double *x, perturb
     size_t q = pd->n++;
     pd->var[q] = i;
     xs[i] = x[i] - h;
-    status = lhd_design_apply(p, xs, &pd->vehicles[2 * q]);
+    status = evaluated_vehicle(p, xs, &pd->vehicles[2 * q]);
     pd->span[q] = -xs[i];
     xs[i] = x[i] + h;
-    if (!status) status = lhd_design_apply(p, xs, &pd->vehicles[2 * q + 1]);
+    if (!status) status = evaluated_vehicle(p, xs, &pd->vehicles[2 * q + 1]);
     pd->span[q] += xs[i];
   }
   if (status) perturbed_free(pd);
@@ -1164,7 +1229,7 @@ static int design_evaluate(const lhd_design_problem *p, const double *x, lhd_des
   if (!p || !out) return LHD_EINVAL;
   memset(out, 0, sizeof *out);
   lhd_vehicle v;
-  int status = lhd_design_apply(p, x, &v);
+  int status = evaluated_vehicle(p, x, &v);
   if (status) {
     lhd_diag_set(diag, "cannot apply the design to the vehicle: %s", lhd_strerror(status));
     return out->status = status;
