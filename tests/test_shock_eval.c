@@ -1,0 +1,256 @@
+/* Shock-aware optimization on the quarter car with a suspended seat
+ * (studies/vehicles/quarter-car-seat.yaml):
+ *  - the frequency-domain end-stop impact rate (Rice's formula on the covariance path's r.m.s.
+ *    travel and travel rate) against the impact count of long time-domain runs of the linear
+ *    model (stops of negligible stiffness, so every impact is a crossing of the free travel),
+ *    within the count's statistical error;
+ *  - its analytic gradient against central differences of the evaluation;
+ *  - a tighter end-stop limit moves the time-domain optimum to a stiffer and/or more damped
+ *    seat, and each polished optimum is the best feasible cell of a brute-force grid over
+ *    (k, c) evaluated with the same time-domain evaluation (common random numbers), within one
+ *    grid step;
+ *  - the time-domain metrics do not depend on the thread count.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "lhd_design_problem.h"
+#include "lhd_error.h"
+#include "lhd_optimization_file.h"
+#include "lhd_optimize_run.h"
+#include "lhd_shock_eval.h"
+#include "lhd_study_file.h"
+#include "test_helpers.h"
+
+typedef struct {
+  lhd_study study;
+  lhd_optimization opt;
+} shock_study;
+
+/* Write NAME (the seated quarter car on a rough road, seat kz and cz as variables, minimize
+ * A(8) with at most `limit` end-stop impacts a day; `tail` appended) and load it. */
+static void load(const char *name, double limit, const char *tail, shock_study *s) {
+  char vehicle[1024], text[4096];
+  lhd_diag diag = {0};
+  assert_int_equal(enter_scratch_dir(), 0);
+  snprintf(text, sizeof text,
+           "name: shock\n"
+           "vehicle: %s\n"
+           "ensemble:\n"
+           "  scenarios:\n"
+           "    - {name: site_road, load_case: empty, road: D, speed_kmh: 30, hours: 4}\n"
+           "design:\n"
+           "  - {param: seat.kz, lower: 2000, upper: 40000}\n"
+           "  - {param: seat.cz, lower: 100, upper: 4000}\n"
+           "objectives: [a8]\n"
+           "constraints:\n"
+           "  - {name: stops, type: end_stop_impacts, connection: seat, limit: %g}\n"
+           "optimizer: {algorithm: slsqp, starts: 2, seed: 1, max_evaluations: 100}\n"
+           "%s",
+           bundled_vehicle("quarter-car-seat.yaml", vehicle, sizeof vehicle), limit, tail);
+  assert_non_null(write_text_file(name, text));
+  int rc = lhd_study_file_load(name, &s->study, &diag);
+  if (!rc) rc = lhd_optimization_file_load(name, &s->study, &s->opt, &diag);
+  if (rc) print_error("%s\n", diag.text);
+  assert_int_equal(rc, LHD_OK);
+}
+
+static void unload(shock_study *s) {
+  lhd_optimization_free(&s->opt);
+  lhd_study_free(&s->study);
+}
+
+/* Rice against the linear time domain: stops of 1e-6 N/m take no force, so each entry into
+ * contact is an up-crossing of the free travel (either side) by the linear model's travel. */
+static void test_rice_against_linear_time_domain(void **state) {
+  (void)state;
+  shock_study s;
+  load("rice.yaml", 0,
+       "simulation:\n"
+       "  road: {amplitudes: gaussian}\n"
+       "  end_stops: [{connection: seat, axis: z, stiffness: 1.0e-6, damping: 0, "
+       "compression: 0.04, extension: 0.03}]\n"
+       "time_domain: {duration: 400, seeds: [1, 2, 3], polish: {max_evaluations: 0}}\n",
+       &s);
+  const lhd_design_problem *p = &s.opt.problem;
+  /* the free travels come from the simulation's end-stop */
+  assert_true(p->constraints[0].compression_m == 0.04 && p->constraints[0].extension_m == 0.03);
+  const double designs[3][2] = {{6000, 400}, {2500, 300}, {3000, 600}};
+  const double *xs[3] = {designs[0], designs[1], designs[2]};
+  lhd_shock_metrics td[3];
+  lhd_run_control control = {0};
+  assert_int_equal(lhd_shock_evaluate(&s.study, &s.opt.time_domain, p, xs, 3, &control, td),
+                   LHD_OK);
+  for (int d = 0; d < 3; d++) {
+    lhd_design_eval e;
+    assert_int_equal(lhd_design_evaluate(p, designs[d], &e, NULL, NULL), LHD_OK);
+    assert_int_equal(td[d].status, LHD_OK);
+    double rice = e.g[0] + p->constraints[0].impacts_per_day;
+    /* the count over 3 x 400 s, scaled to 4 h: Poisson standard error sqrt(count) */
+    double count = td[d].constraint_per_day[0] * 3.0 * 400.0 / (4.0 * 3600.0);
+    double sigma = sqrt(fmax(count, 1.0)) * 4.0 * 3600.0 / (3.0 * 400.0);
+    print_message("kz %g cz %g: Rice %.1f, time domain %.1f (%.0f crossings) per day, "
+                  "%+.2f sigma\n", designs[d][0], designs[d][1], rice,
+                  td[d].constraint_per_day[0], count, (td[d].constraint_per_day[0] - rice) / sigma);
+    assert_true(count > 30); /* enough crossings for the comparison to mean something */
+    assert_true(fabs(td[d].constraint_per_day[0] - rice) <= 3.0 * sigma);
+  }
+  unload(&s);
+}
+
+/* d g / d u of the Rice constraint, analytic against central differences in the scaled
+ * variables (log10 kz, log10 cz). */
+static void test_rice_gradient(void **state) {
+  (void)state;
+  shock_study s;
+  load("gradient.yaml", 100, "", &s);
+  const lhd_design_problem *p = &s.opt.problem;
+  const double x[2] = {5000, 350};
+  double df[4], dg[2], u[2];
+  lhd_design_eval e;
+  assert_int_equal(lhd_design_gradient(p, x, 1e-5, &e, df, dg, NULL), LHD_OK);
+  lhd_design_to_scaled(p, x, u);
+  for (int i = 0; i < 2; i++) {
+    double h = 1e-4, up[2] = {u[0], u[1]}, um[2] = {u[0], u[1]}, xp[2], xm[2];
+    up[i] += h;
+    um[i] -= h;
+    lhd_design_from_scaled(p, up, xp);
+    lhd_design_from_scaled(p, um, xm);
+    lhd_design_eval ep, em;
+    assert_int_equal(lhd_design_evaluate(p, xp, &ep, NULL, NULL), LHD_OK);
+    assert_int_equal(lhd_design_evaluate(p, xm, &em, NULL, NULL), LHD_OK);
+    double fd = (ep.g[0] - em.g[0]) / (2 * h);
+    print_message("d g / d u%d: analytic %.8g, central difference %.8g\n", i, dg[i], fd);
+    assert_close(dg[i], fd, 2e-5);
+  }
+  unload(&s);
+}
+
+/* The study's time-domain problem, the grid and the polish (docs/optimization.md). */
+#define GRID 9
+
+typedef struct {
+  double x[2];
+  double a8, impacts;
+} cell;
+
+/* The best cell of the grid with at most `limit` impacts a day. */
+static const cell *best_cell(const cell *grid, double limit) {
+  const cell *best = NULL;
+  for (size_t i = 0; i < GRID * GRID; i++)
+    if (grid[i].impacts <= limit && (!best || grid[i].a8 < best->a8)) best = &grid[i];
+  return best;
+}
+
+static void test_tight_limit_moves_optimum(void **state) {
+  (void)state;
+  static const char tail[] =
+      "simulation:\n"
+      "  end_stops: [{connection: seat, axis: z, stiffness: 1.2e5, damping: 1500, "
+      "compression: 0.04, extension: 0.04}]\n"
+      "time_domain: {duration: 30, seeds: [1, 2], verify: best, polish: {max_evaluations: 60, "
+      "step: 0.125, min_step: 0.0625}}\n";
+  const double limits[2] = {1500, 480};
+  /* the grid: log-spaced over the variables' box, the same evaluation as the polish */
+  shock_study g;
+  load("grid.yaml", limits[0], tail, &g);
+  cell grid[GRID * GRID];
+  const double *xs[GRID * GRID];
+  double step[2];
+  for (int i = 0; i < 2; i++)
+    step[i] = log10(g.opt.problem.vars[i].upper / g.opt.problem.vars[i].lower) / (GRID - 1);
+  for (size_t a = 0; a < GRID; a++)
+    for (size_t b = 0; b < GRID; b++) {
+      cell *c = &grid[a * GRID + b];
+      c->x[0] = g.opt.problem.vars[0].lower * pow(10.0, step[0] * (double)a);
+      c->x[1] = g.opt.problem.vars[1].lower * pow(10.0, step[1] * (double)b);
+      xs[a * GRID + b] = c->x;
+    }
+  lhd_shock_metrics *m = calloc(GRID * GRID, sizeof *m);
+  assert_non_null(m);
+  lhd_run_control control = {0};
+  assert_int_equal(lhd_shock_evaluate(&g.study, &g.opt.time_domain, &g.opt.problem, xs,
+                                      GRID * GRID, &control, m),
+                   LHD_OK);
+  for (size_t i = 0; i < GRID * GRID; i++) {
+    assert_int_equal(m[i].status, LHD_OK);
+    grid[i].a8 = m[i].a8_m_s2;
+    grid[i].impacts = m[i].constraint_per_day[0];
+  }
+  free(m);
+  unload(&g);
+  double polished[2][2];
+  for (int l = 0; l < 2; l++) {
+    shock_study s;
+    load("limit.yaml", limits[l], tail, &s);
+    lhd_optimize_run_result r;
+    lhd_diag diag = {0};
+    assert_int_equal(lhd_optimize_run(&s.study, &s.opt, NULL, &r, &diag), LHD_OK);
+    assert_true(r.td.polished);
+    assert_true(r.td.polish_feasible);
+    const lhd_shock_metrics *pm = &r.td.polish_result_td;
+    assert_true(pm->constraint_per_day[0] <= limits[l]);
+    const cell *best = best_cell(grid, limits[l]);
+    assert_non_null(best);
+    memcpy(polished[l], r.td.polish_result.x, sizeof polished[l]);
+    print_message("limit %g a day: polished kz %.0f cz %.0f, td A(8) %.4f, %.0f impacts; grid "
+                  "best kz %.0f cz %.0f, A(8) %.4f, %.0f impacts (%zu designs simulated)\n",
+                  limits[l], polished[l][0], polished[l][1], pm->a8_m_s2,
+                  pm->constraint_per_day[0], best->x[0], best->x[1], best->a8, best->impacts,
+                  r.td.polish_evaluations);
+    /* within one grid step of the grid's best feasible cell, and no worse than it by more
+       than the A(8) change of one step there */
+    for (int i = 0; i < 2; i++)
+      assert_true(fabs(log10(polished[l][i] / best->x[i])) <= step[i] * 1.0001);
+    assert_true(pm->a8_m_s2 <= best->a8 * 1.02);
+    lhd_optimize_run_result_free(&r);
+    unload(&s);
+  }
+  /* the tight limit: stiffer and/or more damped, never softer and less damped */
+  assert_true(polished[1][0] >= polished[0][0] * 0.999 && polished[1][1] >= polished[0][1] * 0.999);
+  assert_true(polished[1][0] > polished[0][0] * 1.01 || polished[1][1] > polished[0][1] * 1.01);
+}
+
+/* The same designs with one and with two threads: bit-identical metrics. */
+static void test_thread_invariance(void **state) {
+  (void)state;
+  shock_study s;
+  load("threads.yaml", 500,
+       "simulation:\n"
+       "  end_stops: [{connection: seat, axis: z, stiffness: 1.2e5, damping: 1500, "
+       "compression: 0.04, extension: 0.04}]\n"
+       "time_domain: {duration: 10, seeds: [3, 4, 5]}\n",
+       &s);
+  const double designs[3][2] = {{6000, 400}, {2500, 300}, {12000, 900}};
+  const double *xs[3] = {designs[0], designs[1], designs[2]};
+  lhd_shock_metrics one[3], two[3];
+  lhd_run_control c1 = {.threads = 1}, c2 = {.threads = 2};
+  assert_int_equal(lhd_shock_evaluate(&s.study, &s.opt.time_domain, &s.opt.problem, xs, 3, &c1,
+                                      one),
+                   LHD_OK);
+  assert_int_equal(lhd_shock_evaluate(&s.study, &s.opt.time_domain, &s.opt.problem, xs, 3, &c2,
+                                      two),
+                   LHD_OK);
+  for (int d = 0; d < 3; d++) {
+    assert_int_equal(one[d].status, LHD_OK);
+    assert_int_equal(one[d].runs, 3);
+    assert_memory_equal(&one[d].a8_m_s2, &two[d].a8_m_s2,
+                        offsetof(lhd_shock_metrics, runs) - offsetof(lhd_shock_metrics, a8_m_s2));
+  }
+  unload(&s);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_rice_gradient),
+      cmocka_unit_test(test_thread_invariance),
+      cmocka_unit_test(test_rice_against_linear_time_domain),
+      cmocka_unit_test(test_tight_limit_moves_optimum),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
