@@ -1148,6 +1148,28 @@ static void perturbed_free(perturbed_designs *pd) {
   pd->n = 0;
 }
 
+/* Remove the rate probes' outputs (connections from n_connections on) from an ensemble result
+ * without derivatives: what a caller gets are the vehicle's own outputs. */
+static void drop_rate_probes(lhd_ensemble_result *r, size_t n_connections) {
+  size_t no = r->n_outputs, kept = 0;
+  for (size_t o = 0; o < no; o++) {
+    if ((size_t)r->outputs[o].connection >= n_connections) continue;
+    r->outputs[kept] = r->outputs[o];
+    for (size_t s = 0; s < r->n_scenarios; s++) {
+      r->output_rms[s * no + kept] = r->output_rms[s * no + o];
+      r->output_static[s * no + kept] = r->output_static[s * no + o];
+    }
+    kept++;
+  }
+  /* rows of `no` entries to rows of `kept` */
+  for (size_t s = 1; s < r->n_scenarios && kept < no; s++)
+    for (size_t o = 0; o < kept; o++) {
+      r->output_rms[s * kept + o] = r->output_rms[s * no + o];
+      r->output_static[s * kept + o] = r->output_static[s * no + o];
+    }
+  r->n_outputs = kept;
+}
+
 /* The vehicle a design is evaluated on: design x applied and, for an end_stop_impacts
  * constraint, the rate probes added. */
 static int evaluated_vehicle(const lhd_design_problem *p, const double *x, lhd_vehicle *out) {
@@ -1306,6 +1328,7 @@ static int design_evaluate(const lhd_design_problem *p, const double *x, lhd_des
     if (status) lhd_ensemble_result_free(&governing);
     else *ensemble_out = governing;
   }
+  if (ensemble_out && !status) drop_rate_probes(ensemble_out, p->vehicle->n_connections);
   return out->status = status;
 }
 

@@ -54,3 +54,10 @@ constraints:
 # Not constrained here: tyre lift-off (type tyre_lift_off) - neither the seat nor the cab mounts
 # change the tyre loads; an axle suspension could (docs/optimization.md).
 optimizer: {algorithm: slsqp, starts: 3, seed: 1, max_evaluations: 400, pareto_points: 15}
+# Time-domain verification (docs/optimization.md): every design of the front simulated with the
+# default end-stops (the seat's, at half its stroke) and tyre lift-off, in every scenario, one
+# seed, 5 s each: the shock metrics (VDV(8), MTVV, ISO 2631-5 Dzd and Sd, end-stop impacts)
+# beside the frequency-domain ones in pareto.csv. 5 s keep the run within a few times the
+# search's time; a run this short pins down VDV and Dzd only roughly (lengthen `duration` and
+# add `seeds` to judge a design).
+time_domain: {duration: 5, verify: pareto}
