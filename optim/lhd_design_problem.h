@@ -20,14 +20,14 @@
  *    suspension mode for seat, z), at the modes' default speed. It keeps a design to damping a
  *    real part can deliver (a seat damper near 0.2-0.5, an elastomer mount below about 0.2);
  *  - end_stop_impacts (1/day): expected end-stop impacts of a connection group along an axis
- *    per working day - limit, the frequency-domain surrogate of the time-domain impact count:
- *    Rice's level-crossing rate of a Gaussian travel, nu = nu0 (exp(-b_c^2 / 2 sigma^2) +
- *    exp(-b_e^2 / 2 sigma^2)) per second (b_c, b_e the free travels in compression and
- *    extension, sigma the r.m.s. travel), summed over the group's connections and over the
- *    scenarios times their hours. nu0 = sigma_v / (2 pi sigma), the travel's mean zero
- *    up-crossing rate, is taken as the undamped natural frequency of the group's own mode (the
- *    mode of the damping_ratio constraint): exact for one mass on the connection under a white
- *    base acceleration, a narrow-band estimate otherwise (docs/optimization.md says how good).
+ *    per working day - the allowed number, the frequency-domain estimate of the time-domain
+ *    impact count: Rice's level-crossing rate of a Gaussian travel, nu = sigma_v / (2 pi sigma)
+ *    (exp(-b_c^2 / 2 sigma^2) + exp(-b_e^2 / 2 sigma^2)) per second (b_c, b_e the free travels
+ *    in compression and extension, sigma the r.m.s. travel, sigma_v that of its rate), summed
+ *    over the group's connections and over the scenarios times their hours. sigma_v comes from
+ *    a rate probe the evaluation adds across each such connection (a spring and a damper in
+ *    series, time constant 0.2 ms, at 1e-4 of the connection's damping, whose spring
+ *    deflection is 0.2 ms x the rate); ensemble results handed back leave its outputs out.
  * Each is the worst case over the scenarios (or load cases) of the ensemble (end_stop_impacts:
  * their sum).
  *

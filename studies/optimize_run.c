@@ -399,6 +399,8 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
     lhd_diag_set(diag, "time domain: %s", lhd_strerror(status));
     goto fail;
   }
+  /* a stop during the time domain leaves its designs marked LHD_EINTERRUPTED */
+  out->interrupted = options->control.stop && *options->control.stop;
   return LHD_OK;
 fail:
   lhd_optimize_run_result_free(out);
