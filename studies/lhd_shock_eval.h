@@ -81,7 +81,7 @@ typedef struct {
   double stop_impacts_per_day[LHD_SHOCK_STOPS_MAX]; /* per end-stop of the simulation section */
   double constraint_per_day[LHD_OPT_MAX_CONSTRAINTS]; /* per end_stop_impacts constraint of
                                   the problem: the impacts of its stops, 1/day (0 others) */
-  size_t runs;                 /* runs simulated */
+  size_t runs;                 /* runs simulated (also when one failed) */
 } lhd_shock_metrics;
 
 /* Simulate n designs x[d] (physical values of the problem's variables; x[d] NULL: the

@@ -199,8 +199,8 @@ int lhd_shock_evaluate(const lhd_study *study, const lhd_time_domain *td,
         if (!(m->status = oj[r].status)) continue;
         char who[LHD_NAME_MAX + 48] = "";
         if (pop->n) snprintf(who, sizeof who, "operator of %g kg, ", pop->operators[j].mass_kg);
-        lhd_diag_set(&m->reason, "%sscenario %s, seed %llu: %s", who,
-                     sc[td->scenarios[r / td->n_seeds]].name,
+        /* the runner's reason names the scenario */
+        lhd_diag_set(&m->reason, "%sseed %llu: %s", who,
                      (unsigned long long)td->seeds[r % td->n_seeds],
                      lhd_diag_text(&oj[r].reason, oj[r].status));
       }
@@ -216,6 +216,7 @@ int lhd_shock_evaluate(const lhd_study *study, const lhd_time_domain *td,
       m->status = status;
       m->reason = reason;
     }
+    m->runs = per_design; /* simulated, whether they succeeded or not */
   }
   for (size_t d = 0; d < n; d++) free(scenarios[d]);
   free(scenarios);

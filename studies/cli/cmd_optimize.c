@@ -544,8 +544,8 @@ static void print_time_domain(const results *res) {
       feasible += lhd_shock_violation(&res->opt->problem, &td->front[i]) <=
                   res->opt->settings.feasibility_tol;
     }
-  printf("  front: %zu of %zu designs simulated, %zu hold the end-stop constraints in the "
-         "time domain\n", verified, run->n_front, feasible);
+  printf("  front: %zu of %zu designs simulated without a failed run, %zu of them hold the "
+         "end-stop constraints in the time domain\n", verified, run->n_front, feasible);
   if (!td->polished) return;
   const lhd_design_problem *p = &res->opt->problem;
   print_td_line("polished", &td->polish_result_td);

@@ -116,6 +116,24 @@ if grep -q td_ "$WORK/p/pareto.csv" || [ -e "$WORK/p/polished.csv" ]; then
   echo "FAIL: time-domain output without the section"; FAILS=$((FAILS + 1))
 else PASSES=$((PASSES + 1)); fi
 
+# a run CVODE cannot finish (a maximum step far too small for its step budget) marks its design:
+# empty metric cells and the error's name, never NaN; the search's results stand
+sed 's/^simulation:/simulation:\n  max_step: 1.0e-8/; s/duration: 6/duration: 2/' "$WORK/study.yaml" > "$WORK/fail.yaml"
+expect_status 0 -- "$LHDOPT" optimize "$WORK/fail.yaml" --out "$WORK/f"
+expect_grep "$WORK/out" "  baseline   LHD_EINTEGRATOR: seed 4: scenario rough: CVODE failed at t = "
+python3 - "$WORK/f" <<'PY' && PASSES=$((PASSES + 1)) || { echo "FAIL: failed runs"; FAILS=$((FAILS + 1)); }
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1] + "/pareto.csv")))
+assert rows
+for r in rows:
+    assert r["td_status"] == "LHD_EINTEGRATOR" and r["td_a8_m_per_s2"] == "" and r["td_feasible"] == ""
+    assert r["feasible"] == "1" and float(r["a8_m_per_s2"]) > 0
+s = json.load(open(sys.argv[1] + "/summary.json"))
+assert s["time_domain"]["baseline"]["status"] == "LHD_EINTEGRATOR"
+assert "CV_TOO_MUCH_WORK" in s["time_domain"]["baseline"]["reason"]
+assert "nan" not in open(sys.argv[1] + "/pareto.csv").read().lower()
+PY
+
 # input errors: file:line:col and key, nothing written
 sed 's/verify: pareto/verify: all/' "$WORK/study.yaml" > "$WORK/bad.yaml"
 expect_status 1 -- "$LHDOPT" optimize "$WORK/bad.yaml" --out "$WORK/bad"
