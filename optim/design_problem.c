@@ -108,6 +108,7 @@ const char *lhd_constraint_unit(const lhd_constraint *c) {
   case LHD_CONSTRAINT_FREQUENCY_BAND: return "Hz";
   case LHD_CONSTRAINT_DAMPING_RATIO: return "1";
   case LHD_CONSTRAINT_END_STOP_IMPACTS: return "per_day";
+  case LHD_CONSTRAINT_VDV8: return "m_per_s1_75";
   default: return "m";
   }
 }
@@ -915,7 +916,7 @@ static int model_constraint_derivatives(const lhd_design_problem *p, load_cases 
     for (size_t j = 0; j < p->n_constraints && !status; j++) {
       const lhd_constraint *c = &p->constraints[j];
       if (c->kind == LHD_CONSTRAINT_TRAVEL || c->kind == LHD_CONSTRAINT_TYRE_LIFT_OFF ||
-          c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS)
+          c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS || c->kind == LHD_CONSTRAINT_VDV8)
         continue;
       const lhd_model *m = NULL, *m_lo = NULL, *m_hi = NULL;
       const lhd_modes *modes = NULL;
@@ -1034,6 +1035,15 @@ static int evaluate_vehicle(const lhd_design_problem *p, const lhd_vehicle *vp,
                                  diag);
       /* of order one at one impact a day when none are allowed */
       out->g_scale[j] = fmax(c->impacts_per_day, 1.0);
+      break;
+    }
+    case LHD_CONSTRAINT_VDV8: {
+      const lhd_metric vdv = {.kind = LHD_METRIC_VDV8};
+      out->g[j] = r.exposure.vdv_m_s175 - c->limit;
+      if (!isfinite(out->g[j])) status = LHD_EINVAL;
+      for (size_t q = 0; t && t->valid && !status && q < t->n; q++)
+        t->dg[j][q] = metric_derivative(&v, &r, ens, &vdv, q);
+      out->g_scale[j] = c->limit;
       break;
     }
     case LHD_CONSTRAINT_DAMPING_RATIO:

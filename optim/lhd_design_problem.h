@@ -28,6 +28,9 @@
  *    a rate probe the evaluation adds across each such connection (a spring and a damper in
  *    series, time constant 0.2 ms, at 1e-4 of the connection's damping, whose spring
  *    deflection is 0.2 ms x the rate); ensemble results handed back leave its outputs out.
+ *  - vdv8 (m/s^1.75): the daily VDV's Gaussian estimate (highest axis) - limit, the
+ *    frequency-domain estimate of the time-domain VDV(8) (with the operator population, the
+ *    worst operator's);
  * Each is the worst case over the scenarios (or load cases) of the ensemble (end_stop_impacts:
  * their sum).
  *
@@ -97,7 +100,8 @@ int lhd_metric_value(const lhd_vehicle *v, const lhd_ensemble_result *r, const l
 
 enum lhd_constraint_kind {
   LHD_CONSTRAINT_TRAVEL, LHD_CONSTRAINT_TYRE_LIFT_OFF, LHD_CONSTRAINT_STATIC_DEFLECTION,
-  LHD_CONSTRAINT_FREQUENCY_BAND, LHD_CONSTRAINT_DAMPING_RATIO, LHD_CONSTRAINT_END_STOP_IMPACTS
+  LHD_CONSTRAINT_FREQUENCY_BAND, LHD_CONSTRAINT_DAMPING_RATIO, LHD_CONSTRAINT_END_STOP_IMPACTS,
+  LHD_CONSTRAINT_VDV8
 };
 
 typedef struct {
@@ -106,7 +110,8 @@ typedef struct {
   char target[LHD_NAME_MAX];     /* connection parameter prefix, or body (frequency_band) */
   int direction;                 /* enum lhd_dof, default z */
   double sigma;                  /* travel / tyre, default 3 */
-  double limit;                  /* travel / static deflection, m (0: use fraction_of_stroke) */
+  double limit;                  /* travel / static deflection, m (0: use fraction_of_stroke);
+                                    vdv8: m/s^1.75 */
   double fraction_of_stroke;     /* travel: limit = fraction x the connection's stroke */
   int load_case;                 /* static deflection: load case index, -1 = every one used */
   double lower_hz, upper_hz;     /* frequency band to stay out of */

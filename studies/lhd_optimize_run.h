@@ -14,7 +14,7 @@
  * the best feasible front design, each poll simulating the 2n neighbours at +- step x the
  * variable's range (clamped to the bounds) with the same seeds, moving to the best neighbour
  * that is better - smaller time-domain primary objective among designs feasible in the time
- * domain (end_stop_impacts counted) and in the frequency domain (every other constraint), or a
+ * domain (end_stop_impacts and vdv8 simulated) and in the frequency domain (the others), or a
  * smaller violation while none is feasible - and halving the step when none is, until the step
  * falls below min_step or the budget of simulated designs is spent. Deterministic: the
  * neighbours are polled in a fixed order and the first of equal ones wins.
@@ -81,7 +81,7 @@ typedef struct {
   lhd_optimize_design polish_start;     /* the best feasible front design, frequency domain */
   lhd_optimize_design polish_result;    /* the polished design (= the start when no neighbour
                                            was better); feasible: in the frequency domain,
-                                           end_stop_impacts surrogates left out */
+                                           estimates of end_stop_impacts and vdv8 left out */
   lhd_shock_metrics polish_start_td, polish_result_td;
   int polish_feasible;                  /* the polished design holds every constraint, the
                                            end_stop_impacts ones counted in the time domain */

@@ -60,7 +60,8 @@ typedef struct {
   size_t n_seeds;
   enum lhd_shock_verify verify;          /* default pareto */
   size_t polish_max_evaluations;         /* designs the polish may simulate (0: no polish;
-                                            default 30 with an end_stop_impacts constraint) */
+                                            default 30 with a constraint the time domain
+                                            judges, lhd_shock_judges) */
   double polish_step;                    /* first step, fraction of each variable's scaled
                                             range (default 0.125) */
   double polish_min_step;                /* the polish stops below it (default 1/64) */
@@ -97,8 +98,13 @@ int lhd_shock_evaluate(const lhd_study *study, const lhd_time_domain *td,
  * others). */
 int lhd_shock_objective(const lhd_metric *m, const lhd_shock_metrics *s, double *value);
 
-/* The largest violation of the problem's end_stop_impacts constraints in the time domain,
- * each (impacts - allowed) / max(allowed, 1) (<= 0: all hold; -inf without such constraints). */
+/* 1 for a constraint the time domain judges (end_stop_impacts: the impact count; vdv8: the
+ * simulated VDV(8)); its frequency-domain value is only the search's estimate. */
+int lhd_shock_judges(const lhd_constraint *constraint);
+
+/* The largest violation of the problem's time-domain constraints (lhd_shock_judges), each
+ * normalized as in the search: (impacts - allowed) / max(allowed, 1), (VDV(8) - limit) / limit
+ * (<= 0: all hold; -inf without such constraints). */
 double lhd_shock_violation(const lhd_design_problem *problem, const lhd_shock_metrics *s);
 
 /* Free the section's simulation spec and zero it; NULL is a no-op. */

@@ -149,10 +149,10 @@ static int parse_constraint(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const 
                                      "limit", "fraction_of_stroke", "load_case", "lower_hz",
                                      "upper_hz", "lower", "upper", "compression", "extension",
                                      "source", NULL};
-  enum { N_TYPES = 6 };
+  enum { N_TYPES = 7 };
   static const char *const types[N_TYPES] = {"travel",         "tyre_lift_off",
                                              "static_deflection", "frequency_band",
-                                             "damping_ratio", "end_stop_impacts"};
+                                             "damping_ratio", "end_stop_impacts", "vdv8"};
   const lhd_vehicle *veh = &st->vehicle;
   lhd_yaml_cursor v;
   char type[32];
@@ -170,7 +170,7 @@ static int parse_constraint(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const 
   if (k == N_TYPES)
     return lhd_yaml_error(r, &v, "unknown constraint type '%s' (travel, tyre_lift_off, "
                              "static_deflection, frequency_band, damping_ratio, "
-                             "end_stop_impacts)", type);
+                             "end_stop_impacts, vdv8)", type);
   con->kind = (enum lhd_constraint_kind)k;
   /* each type takes only its own keys: one that does not apply is an error, not ignored */
   static const char *const type_keys[N_TYPES][9] = {
@@ -181,7 +181,8 @@ static int parse_constraint(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const 
       {"name", "type", "body", "direction", "lower_hz", "upper_hz", "source", NULL},
       {"name", "type", "connection", "direction", "lower", "upper", "source", NULL},
       {"name", "type", "connection", "direction", "limit", "compression", "extension", "source",
-       NULL}};
+       NULL},
+      {"name", "type", "limit", "source", NULL}};
   status = lhd_yaml_expect_mapping(r, c, type_keys[k]);
   if (!status) status = parse_axis(r, c, "direction", &con->direction);
   if (!status) status = opt_positive(r, c, "sigma", &con->sigma);
@@ -249,6 +250,10 @@ static int parse_constraint(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const 
     if (!status) status = lhd_yaml_nonnegative(r, &v, &con->impacts_per_day);
     if (!status) status = opt_positive(r, c, "compression", &con->compression_m);
     if (!status) status = opt_positive(r, c, "extension", &con->extension_m);
+    break;
+  case LHD_CONSTRAINT_VDV8:
+    status = lhd_yaml_child(r, c, "limit", true, &v);
+    if (!status) status = lhd_yaml_positive(r, &v, &con->limit);
     break;
   }
   return status;
@@ -359,10 +364,10 @@ static int parse_time_domain(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const
   td->verify = LHD_SHOCK_VERIFY_PARETO;
   td->polish_step = 0.125;
   td->polish_min_step = 1.0 / 64.0;
-  int has_impacts = 0;
+  int judged = 0; /* a constraint the time domain judges: polish by default */
   for (size_t j = 0; j < o->problem.n_constraints; j++)
-    has_impacts |= o->problem.constraints[j].kind == LHD_CONSTRAINT_END_STOP_IMPACTS;
-  td->polish_max_evaluations = has_impacts ? 30 : 0;
+    judged |= lhd_shock_judges(&o->problem.constraints[j]);
+  td->polish_max_evaluations = judged ? 30 : 0;
   lhd_yaml_cursor v, item;
   size_t n = 0;
   int status = lhd_yaml_expect_mapping(r, c, keys);

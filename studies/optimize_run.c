@@ -153,11 +153,11 @@ static int evaluate_front(const lhd_design_problem *p, double tol, const lhd_opt
 /* ---- the time domain: verification of the front and the polish */
 
 /* The largest normalized violation of a frequency-domain evaluation's constraints, the
- * end_stop_impacts surrogates left out (the time domain counts those); -inf without any. */
+ * estimates of those the time domain judges left out (lhd_shock_judges); -inf without any. */
 static double fd_violation(const lhd_design_problem *p, const lhd_design_eval *e) {
   double worst = -INFINITY;
   for (size_t j = 0; j < p->n_constraints; j++)
-    if (p->constraints[j].kind != LHD_CONSTRAINT_END_STOP_IMPACTS)
+    if (!lhd_shock_judges(&p->constraints[j]))
       worst = fmax(worst, e->g[j] / e->g_scale[j]);
   return worst;
 }

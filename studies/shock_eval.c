@@ -234,13 +234,19 @@ int lhd_shock_objective(const lhd_metric *m, const lhd_shock_metrics *s, double 
   }
 }
 
+int lhd_shock_judges(const lhd_constraint *c) {
+  return c && (c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS || c->kind == LHD_CONSTRAINT_VDV8);
+}
+
 double lhd_shock_violation(const lhd_design_problem *p, const lhd_shock_metrics *s) {
   double worst = -INFINITY;
   for (size_t j = 0; j < p->n_constraints; j++) {
     const lhd_constraint *c = &p->constraints[j];
-    if (c->kind != LHD_CONSTRAINT_END_STOP_IMPACTS) continue;
-    worst = fmax(worst, (s->constraint_per_day[j] - c->impacts_per_day) /
-                            fmax(c->impacts_per_day, 1.0));
+    if (c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS)
+      worst = fmax(worst, (s->constraint_per_day[j] - c->impacts_per_day) /
+                              fmax(c->impacts_per_day, 1.0));
+    if (c->kind == LHD_CONSTRAINT_VDV8)
+      worst = fmax(worst, (s->vdv8_m_s175 - c->limit) / c->limit);
   }
   return worst;
 }

@@ -299,7 +299,7 @@ static void test_constraint_errors(void **state) {
    t)
   expect_error(OPTIMIZATION, CON("{name: c, type: comfort}"), 4, "comfort",
                "unknown constraint type 'comfort' (travel, tyre_lift_off, static_deflection, "
-               "frequency_band, damping_ratio, end_stop_impacts) (key constraints[0].type)");
+               "frequency_band, damping_ratio, end_stop_impacts, vdv8) (key constraints[0].type)");
   expect_error(OPTIMIZATION, CON("{type: travel, limit: 1}"), 4, "type",
                "missing key 'name' (key constraints[0])");
   /* a key of another type is refused, not ignored */
@@ -438,7 +438,7 @@ static void test_doe(void **state) {
                         "constraints: [{name: c, type: wobble}]\n");
   expect_error(DOE, t, 3, "wobble",
                "unknown constraint type 'wobble' (travel, tyre_lift_off, static_deflection, "
-               "frequency_band, damping_ratio, end_stop_impacts) (key constraints[0].type)");
+               "frequency_band, damping_ratio, end_stop_impacts, vdv8) (key constraints[0].type)");
   /* a Sobol design of 17 variables */
   static const char *const fields[] = {"kx", "ky", "kz", "krx", "kry", "krz",
                                        "cx", "cy", "cz", "crx", "cry", "crz"};

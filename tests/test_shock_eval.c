@@ -9,6 +9,7 @@
  *    seat, and each polished optimum is the best feasible cell of a brute-force grid over
  *    (k, c) evaluated with the same time-domain evaluation (common random numbers), within one
  *    grid step;
+ *  - a VDV(8) limit holds with the simulated VDV(8) after the polish;
  *  - the time-domain metrics do not depend on the thread count.
  */
 #include <setjmp.h>
@@ -33,7 +34,8 @@ typedef struct {
 } shock_study;
 
 /* Write NAME (the seated quarter car on a rough road, seat kz and cz as variables, minimize
- * A(8) with at most `limit` end-stop impacts a day; `tail` appended) and load it. */
+ * A(8) with at most `limit` end-stop impacts a day; `tail` appended: more constraints, then
+ * other sections) and load it. */
 static void load(const char *name, double limit, const char *tail, shock_study *s) {
   char vehicle[1024], text[4096];
   lhd_diag diag = {0};
@@ -48,9 +50,9 @@ static void load(const char *name, double limit, const char *tail, shock_study *
            "  - {param: seat.kz, lower: 2000, upper: 40000}\n"
            "  - {param: seat.cz, lower: 100, upper: 4000}\n"
            "objectives: [a8]\n"
+           "optimizer: {algorithm: slsqp, starts: 2, seed: 1, max_evaluations: 100}\n"
            "constraints:\n"
            "  - {name: stops, type: end_stop_impacts, connection: seat, limit: %g}\n"
-           "optimizer: {algorithm: slsqp, starts: 2, seed: 1, max_evaluations: 100}\n"
            "%s",
            bundled_vehicle("quarter-car-seat.yaml", vehicle, sizeof vehicle), limit, tail);
   assert_non_null(write_text_file(name, text));
@@ -108,10 +110,11 @@ static void test_rice_against_linear_time_domain(void **state) {
 static void test_rice_gradient(void **state) {
   (void)state;
   shock_study s;
-  load("gradient.yaml", 100, "", &s);
+  load("gradient.yaml", 100, "  - {name: vdv, type: vdv8, limit: 9.1}\n", &s);
   const lhd_design_problem *p = &s.opt.problem;
+  assert_int_equal(p->n_constraints, 2);
   const double x[2] = {5000, 350};
-  double df[4], dg[2], u[2];
+  double df[4], dg[4], u[2];
   lhd_design_eval e;
   assert_int_equal(lhd_design_gradient(p, x, 1e-5, &e, df, dg, NULL), LHD_OK);
   lhd_design_to_scaled(p, x, u);
@@ -124,9 +127,12 @@ static void test_rice_gradient(void **state) {
     lhd_design_eval ep, em;
     assert_int_equal(lhd_design_evaluate(p, xp, &ep, NULL, NULL), LHD_OK);
     assert_int_equal(lhd_design_evaluate(p, xm, &em, NULL, NULL), LHD_OK);
-    double fd = (ep.g[0] - em.g[0]) / (2 * h);
-    print_message("d g / d u%d: analytic %.8g, central difference %.8g\n", i, dg[i], fd);
-    assert_close(dg[i], fd, 2e-5);
+    for (int j = 0; j < 2; j++) {
+      double fd = (ep.g[j] - em.g[j]) / (2 * h);
+      print_message("d g%d / d u%d: analytic %.8g, central difference %.8g\n", j, i,
+                    dg[j * 2 + i], fd);
+      assert_close(dg[j * 2 + i], fd, 2e-5);
+    }
   }
   unload(&s);
 }
@@ -216,6 +222,35 @@ static void test_tight_limit_moves_optimum(void **state) {
   assert_true(polished[1][0] > polished[0][0] * 1.01 || polished[1][1] > polished[0][1] * 1.01);
 }
 
+/* A VDV(8) limit (the EU action value) judged in the time domain: the polished design holds it
+ * with the simulated VDV(8), whatever the Gaussian estimate said. */
+static void test_vdv_limit_polish(void **state) {
+  (void)state;
+  shock_study s;
+  load("vdv.yaml", 1e6,
+       "  - {name: vdv, type: vdv8, limit: 9.1}\n"
+       "simulation:\n"
+       "  end_stops: [{connection: seat, axis: z, stiffness: 1.2e5, damping: 1500, "
+       "compression: 0.04, extension: 0.04}]\n"
+       "time_domain: {duration: 30, seeds: [1, 2], verify: best}\n",
+       &s);
+  assert_int_equal(s.opt.time_domain.polish_max_evaluations, 30); /* the default: judged */
+  lhd_optimize_run_result r;
+  lhd_diag diag = {0};
+  assert_int_equal(lhd_optimize_run(&s.study, &s.opt, NULL, &r, &diag), LHD_OK);
+  assert_true(r.td.polished);
+  const lhd_shock_metrics *start = &r.td.polish_start_td, *end = &r.td.polish_result_td;
+  print_message("VDV(8) %.2f -> %.2f m/s^1.75 (Gaussian estimate at the start %.2f), A(8) "
+                "%.4f -> %.4f, %zu designs simulated\n", start->vdv8_m_s175, end->vdv8_m_s175,
+                r.td.polish_start.eval.g[1] + 9.1, start->a8_m_s2, end->a8_m_s2,
+                r.td.polish_evaluations);
+  assert_true(r.td.polish_feasible);
+  assert_true(end->vdv8_m_s175 <= 9.1);
+  if (start->vdv8_m_s175 <= 9.1) assert_true(end->a8_m_s2 <= start->a8_m_s2);
+  lhd_optimize_run_result_free(&r);
+  unload(&s);
+}
+
 /* The same designs with one and with two threads: bit-identical metrics. */
 static void test_thread_invariance(void **state) {
   (void)state;
@@ -249,6 +284,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_rice_gradient),
       cmocka_unit_test(test_thread_invariance),
+      cmocka_unit_test(test_vdv_limit_polish),
       cmocka_unit_test(test_rice_against_linear_time_domain),
       cmocka_unit_test(test_tight_limit_moves_optimum),
   };

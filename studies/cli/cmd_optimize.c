@@ -125,7 +125,8 @@ static void td_columns(lhd_table *t, const lhd_design_problem *p) {
   lhd_table_column(t, "td_status", NULL);
 }
 
-/* feasible: the design's frequency-domain feasibility (end_stop_impacts surrogates aside). */
+/* fd_feasible: the design's frequency-domain feasibility, the estimates of the constraints the
+ * time domain judges aside. */
 static void td_cells(lhd_table *t, const lhd_design_problem *p, const lhd_shock_metrics *m,
                      int simulated, int fd_feasible, double tol) {
   int ok = simulated && m->status == LHD_OK;
@@ -545,7 +546,7 @@ static void print_time_domain(const results *res) {
                   res->opt->settings.feasibility_tol;
     }
   printf("  front: %zu of %zu designs simulated without a failed run, %zu of them hold the "
-         "end-stop constraints in the time domain\n", verified, run->n_front, feasible);
+         "time-domain constraints (end-stop impacts, VDV(8))\n", verified, run->n_front, feasible);
   if (!td->polished) return;
   const lhd_design_problem *p = &res->opt->problem;
   print_td_line("polished", &td->polish_result_td);
