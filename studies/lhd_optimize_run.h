@@ -84,7 +84,7 @@ typedef struct {
                                            estimates of end_stop_impacts and vdv8 left out */
   lhd_shock_metrics polish_start_td, polish_result_td;
   int polish_feasible;                  /* the polished design holds every constraint, the
-                                           end_stop_impacts ones counted in the time domain */
+                                           end_stop_impacts and vdv8 ones simulated */
   size_t polish_evaluations;            /* designs the polish simulated */
   size_t polish_moves;                  /* accepted moves */
   double polish_final_step;             /* the step when it stopped, fraction of the range */
