@@ -360,7 +360,8 @@ static void json_design(lhd_json *json, const lhd_design_problem *p,
   lhd_json_object_end(json);
 }
 
-/* One design's time-domain metrics (null when not simulated or failed, with its status). */
+/* One design's time-domain metrics with "status": "ok"; when not simulated or failed, only its
+ * status and the reason. */
 static void json_td_metrics(lhd_json *json, const lhd_design_problem *p,
                             const lhd_shock_metrics *m, int simulated) {
   if (!simulated || m->status) {
