@@ -107,6 +107,8 @@ const char *lhd_constraint_unit(const lhd_constraint *c) {
   case LHD_CONSTRAINT_TYRE_LIFT_OFF: return "N";
   case LHD_CONSTRAINT_FREQUENCY_BAND: return "Hz";
   case LHD_CONSTRAINT_DAMPING_RATIO: return "1";
+  case LHD_CONSTRAINT_END_STOP_IMPACTS: return "per_day";
+  case LHD_CONSTRAINT_VDV8: return "m_per_s1_75";
   default: return "m";
   }
 }
@@ -483,10 +485,34 @@ static double group_strain_energy(const lhd_model *m, const lhd_vehicle *v, cons
   return e;
 }
 
-/* Damping ratio of the connection group's own mode (the largest share of the mode's strain
- * energy, omega^2 / 2 for a mass-normalized shape, in the group's springs along the axis), in
- * each load case used; g = the worst of max(lower - zeta, zeta - upper). at as for
- * band_constraint. */
+/* The connection group's own mode along an axis: the mode with the largest share of its strain
+ * energy (omega^2 / 2 for a mass-normalized shape) in the group's springs along the axis.
+ * Errors: LHD_EINVAL (no mode strains them; diag says so). */
+static int group_mode(const lhd_model *model, const lhd_modes *modes, const lhd_vehicle *v,
+                      const char *target, int direction, size_t *mode, lhd_diag *diag) {
+  size_t best = modes->n;
+  double best_share = 0.0;
+  for (size_t j = 0; j < modes->n; j++) {
+    double w = 2.0 * LHD_PI * modes->freq_hz[j];
+    double share =
+        group_strain_energy(model, v, target, direction, modes->shape + j * modes->n) /
+        (0.5 * w * w);
+    if (share > best_share) {
+      best_share = share;
+      best = j;
+    }
+  }
+  if (best == modes->n) {
+    lhd_diag_set(diag, "no mode strains %s along %s (no stiffness there?)", target,
+                 lhd_dof_name(direction));
+    return LHD_EINVAL;
+  }
+  *mode = best;
+  return LHD_OK;
+}
+
+/* Damping ratio of the connection group's own mode (group_mode) in each load case used;
+ * g = the worst of max(lower - zeta, zeta - upper). at as for band_constraint. */
 static int damping_constraint(load_cases *lc, const lhd_ensemble *ens,
                               const lhd_constraint *c, double *g, active_mode *at,
                               lhd_diag *diag) {
@@ -496,25 +522,10 @@ static int damping_constraint(load_cases *lc, const lhd_ensemble *ens,
     const lhd_model *model;
     const lhd_modes *modes;
     int status = load_case_get(lc, l, &model, &modes, 1, diag);
+    size_t best = 0;
+    if (!status) status = group_mode(model, modes, lc->v, c->target, c->direction, &best, diag);
     if (status) return status;
-    size_t best = modes->n;
-    double best_share = 0.0;
-    for (size_t j = 0; j < modes->n; j++) {
-      double w = 2.0 * LHD_PI * modes->freq_hz[j];
-      double share = group_strain_energy(model, lc->v, c->target, c->direction,
-                                         modes->shape + j * modes->n) / (0.5 * w * w);
-      if (share > best_share) {
-        best_share = share;
-        best = j;
-      }
-    }
-    int found = best < modes->n;
-    double zeta = found ? modes->damping_ratio[best] : NAN;
-    if (!found) {
-      lhd_diag_set(diag, "no mode strains %s along %s (no stiffness there?)", c->target,
-                   lhd_dof_name(c->direction));
-      return LHD_EINVAL;
-    }
+    double zeta = modes->damping_ratio[best];
     double here = fmax(c->lower - zeta, zeta - c->upper);
     if (at && here > worst)
       *at = (active_mode){l, best, c->lower - zeta >= zeta - c->upper ? -1.0 : 1.0};
@@ -545,6 +556,152 @@ static int static_constraint(load_cases *lc, const lhd_ensemble *ens, const lhd_
   }
   if (!found) return LHD_EINVAL;
   *g = worst;
+  return LHD_OK;
+}
+
+/* The travel-rate probe of an end_stop_impacts constraint (Rice's formula needs the r.m.s.
+ * of the travel's rate, which the response does not give): a Maxwell element of time constant
+ * RATE_PROBE_TAU - a spring k_p to body b in series with a damper c_p = k_p tau to body a,
+ * joined at a probe body of mass m_p with one DOF along the axis - whose spring deflection y is
+ * a constraint output. Below 1 / tau, y = tau (the travel's rate) to O((w tau)^2)
+ * (6e-4 at 20 Hz); c_p is 1e-4 of the connection's own damping, so the probe takes no
+ * noticeable force; m_p = c_p tau / 10 puts the probe's two real poles near -5.6e3 and
+ * -4.4e4 1/s, far above the vehicle's modes and without an oscillating mode of its own. */
+#define RATE_PROBE_TAU 2e-4           /* s */
+#define RATE_PROBE_DAMPING_SHARE 1e-4 /* c_p / the connection's c (at least 10 N s/m) */
+#define RATE_PROBE_PREFIX "lhd_rate_probe_"
+
+/* The probe connection (its spring) of connection i along dir: "lhd_rate_probe_<i><axis>". */
+static void rate_probe_name(size_t i, int dir, char *buf, size_t size) {
+  snprintf(buf, size, RATE_PROBE_PREFIX "%zu%s", i, lhd_dof_name(dir));
+}
+
+/* 1 when the problem has an end_stop_impacts constraint (its vehicles carry rate probes). */
+static int needs_rate_probes(const lhd_design_problem *p) {
+  for (size_t j = 0; j < p->n_constraints; j++)
+    if (p->constraints[j].kind == LHD_CONSTRAINT_END_STOP_IMPACTS) return 1;
+  return 0;
+}
+
+/* Add to v (owned) a rate probe for every connection and axis an end_stop_impacts constraint
+ * reads. Errors: LHD_ENOMEM, LHD_EINVAL (a road contact). */
+static int add_rate_probes(const lhd_design_problem *p, lhd_vehicle *v) {
+  size_t n_conn = v->n_connections;
+  for (size_t j = 0; j < p->n_constraints; j++) {
+    const lhd_constraint *c = &p->constraints[j];
+    if (c->kind != LHD_CONSTRAINT_END_STOP_IMPACTS) continue;
+    for (size_t i = 0; i < n_conn; i++) {
+      if (strcmp(v->connections[i].param, c->target)) continue;
+      char name[LHD_NAME_MAX];
+      rate_probe_name(i, c->direction, name, sizeof name);
+      int have = 0;
+      for (size_t k = n_conn; k < v->n_connections && !have; k++)
+        have = !strcmp(v->connections[k].name, name);
+      if (have) continue; /* two constraints on the same travel share a probe */
+      if (v->connections[i].body_b == LHD_ROAD) return LHD_EINVAL;
+      lhd_body *bodies = realloc(v->bodies, (v->n_bodies + 1) * sizeof *bodies);
+      if (!bodies) return LHD_ENOMEM;
+      v->bodies = bodies;
+      lhd_connection *conns = realloc(v->connections, (v->n_connections + 2) * sizeof *conns);
+      if (!conns) return LHD_ENOMEM;
+      v->connections = conns;
+      const lhd_connection *con = &conns[i];
+      double cp = RATE_PROBE_DAMPING_SHARE * fmax(con->c[c->direction], 10.0);
+      double mp = cp * RATE_PROBE_TAU / 10.0;
+      lhd_body *probe = &bodies[v->n_bodies];
+      memset(probe, 0, sizeof *probe);
+      snprintf(probe->name, sizeof probe->name, "%s", name);
+      probe->mass_kg = mp;
+      for (int a = 0; a < 3; a++) {
+        probe->inertia_kg_m2[a][a] = mp;
+        probe->cg_m[a] = con->point_b_m[a];
+      }
+      probe->dof_mask = 1u << c->direction;
+      lhd_connection *spring = &conns[v->n_connections], *damper = spring + 1;
+      memset(spring, 0, 2 * sizeof *spring);
+      snprintf(spring->name, sizeof spring->name, "%s", name);
+      snprintf(spring->param, sizeof spring->param, "%s", name);
+      snprintf(damper->name, sizeof damper->name, "%.50s_damper", name);
+      snprintf(damper->param, sizeof damper->param, "%.50s_damper", name);
+      spring->body_a = damper->body_a = (int)v->n_bodies;
+      spring->body_b = con->body_b;
+      damper->body_b = con->body_a;
+      memcpy(spring->point_a_m, con->point_b_m, sizeof spring->point_a_m);
+      memcpy(spring->point_b_m, con->point_b_m, sizeof spring->point_b_m);
+      memcpy(damper->point_a_m, con->point_a_m, sizeof damper->point_a_m);
+      memcpy(damper->point_b_m, con->point_a_m, sizeof damper->point_b_m);
+      spring->k[c->direction] = cp / RATE_PROBE_TAU;
+      damper->c[c->direction] = cp;
+      v->n_bodies++;
+      v->n_connections += 2;
+    }
+  }
+  return LHD_OK;
+}
+
+/* The output of connection `name`'s deflection along dir in r, or r->n_outputs. */
+static size_t output_of(const lhd_vehicle *v, const lhd_ensemble_result *r, const char *name,
+                        int dir) {
+  for (size_t o = 0; o < r->n_outputs; o++)
+    if (r->outputs[o].kind == LHD_OUTPUT_DEFLECTION && r->outputs[o].direction == dir &&
+        !strcmp(v->connections[r->outputs[o].connection].name, name))
+      return o;
+  return r->n_outputs;
+}
+
+/* The expected end-stop impacts per day of constraint c (Rice, lhd_design_problem.h) on the
+ * ensemble result r of vehicle v (its rate probes in), minus the allowed number, in *g:
+ * N = sum 3600 h (sigma_v / 2 pi sigma) E, E = sum over both stops of exp(-b^2 / 2 sigma^2).
+ * With n_params > 0 (r carries derivatives) also dg[p] through the r.m.s. travels and rates. */
+static int impact_constraint(const lhd_vehicle *v, const lhd_ensemble_result *r,
+                             const lhd_ensemble *ens, const lhd_constraint *c, double *g,
+                             size_t n_params, double *dg, lhd_diag *diag) {
+  size_t ns = r->n_scenarios, no = r->n_outputs;
+  double total = 0.0;
+  int found = 0;
+  for (size_t q = 0; q < n_params; q++) dg[q] = 0.0;
+  for (size_t o = 0; o < no; o++) {
+    const lhd_output *out = &r->outputs[o];
+    if (!is_travel_output(v, out, c->target, c->direction)) continue;
+    const lhd_connection *con = &v->connections[out->connection];
+    char name[LHD_NAME_MAX];
+    rate_probe_name((size_t)out->connection, c->direction, name, sizeof name);
+    size_t po = output_of(v, r, name, c->direction);
+    if (po == no) {
+      lhd_diag_set(diag, "no travel-rate probe on %s", con->name);
+      return LHD_EINVAL;
+    }
+    double half = 0.5 * con->stroke_m;
+    double b[2] = {c->compression_m > 0 ? c->compression_m : half,
+                   c->extension_m > 0 ? c->extension_m : half};
+    if (!(b[0] > 0 && b[1] > 0)) {
+      lhd_diag_set(diag, "connection %s has no stroke: give compression and extension",
+                   con->name);
+      return LHD_EINVAL;
+    }
+    found = 1;
+    for (size_t s = 0; s < ns; s++) {
+      double sigma = r->output_rms[s * no + o], sv = r->output_rms[s * no + po] / RATE_PROBE_TAU;
+      double day_s = 3600.0 * ens->scenarios[s].hours;
+      if (!(sigma > 0)) continue; /* a travel that does not move never reaches a stop */
+      double e = 0.0, de = 0.0;   /* sum of exp(-b^2 / 2 sigma^2) and its d / d sigma */
+      for (int k = 0; k < 2; k++) {
+        double x = b[k] / sigma, ek = exp(-0.5 * x * x);
+        e += ek;
+        de += ek * x * x / sigma;
+      }
+      double nu0 = sv / (2.0 * LHD_PI * sigma); /* mean zero up-crossings per second */
+      total += day_s * nu0 * e;
+      for (size_t q = 0; q < n_params; q++) {
+        double ds = r->d_output_rms[(q * ns + s) * no + o];
+        double dsv = r->d_output_rms[(q * ns + s) * no + po] / RATE_PROBE_TAU;
+        double dnu0 = (dsv - nu0 * 2.0 * LHD_PI * ds) / (2.0 * LHD_PI * sigma);
+        dg[q] += day_s * (dnu0 * e + nu0 * de * ds);
+      }
+    }
+  }
+  if (!found) return LHD_EINVAL;
+  *g = total - c->impacts_per_day;
   return LHD_OK;
 }
 
@@ -612,7 +769,12 @@ static int output_needed(const lhd_output *o, void *user) {
   }
   for (size_t j = 0; j < p->n_constraints; j++) {
     const lhd_constraint *c = &p->constraints[j];
-    if (c->kind == LHD_CONSTRAINT_TRAVEL && is_travel_output(v, o, c->target, c->direction))
+    if ((c->kind == LHD_CONSTRAINT_TRAVEL || c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS) &&
+        is_travel_output(v, o, c->target, c->direction))
+      return 1;
+    if (c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS && o->kind == LHD_OUTPUT_DEFLECTION &&
+        !strncmp(v->connections[o->connection].name, RATE_PROBE_PREFIX,
+                 strlen(RATE_PROBE_PREFIX)))
       return 1;
     if (c->kind == LHD_CONSTRAINT_TYRE_LIFT_OFF && o->kind == LHD_OUTPUT_TYRE_LOAD) return 1;
   }
@@ -753,7 +915,9 @@ static int model_constraint_derivatives(const lhd_design_problem *p, load_cases 
     double span = t->param[q].span;
     for (size_t j = 0; j < p->n_constraints && !status; j++) {
       const lhd_constraint *c = &p->constraints[j];
-      if (c->kind == LHD_CONSTRAINT_TRAVEL || c->kind == LHD_CONSTRAINT_TYRE_LIFT_OFF) continue;
+      if (c->kind == LHD_CONSTRAINT_TRAVEL || c->kind == LHD_CONSTRAINT_TYRE_LIFT_OFF ||
+          c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS || c->kind == LHD_CONSTRAINT_VDV8)
+        continue;
       const lhd_model *m = NULL, *m_lo = NULL, *m_hi = NULL;
       const lhd_modes *modes = NULL;
       if (c->kind != LHD_CONSTRAINT_STATIC_DEFLECTION) {
@@ -865,6 +1029,23 @@ static int evaluate_vehicle(const lhd_design_problem *p, const lhd_vehicle *vp,
       status = model_constraint(&lc, p->ensemble, c, &out->g[j], diag);
       out->g_scale[j] = c->upper_hz - c->lower_hz;
       break;
+    case LHD_CONSTRAINT_END_STOP_IMPACTS: {
+      int with_t = t && t->valid;
+      status = impact_constraint(&v, &r, ens, c, &out->g[j], with_t ? t->n : 0, t ? t->dg[j] : NULL,
+                                 diag);
+      /* of order one at one impact a day when none are allowed */
+      out->g_scale[j] = fmax(c->impacts_per_day, 1.0);
+      break;
+    }
+    case LHD_CONSTRAINT_VDV8: {
+      const lhd_metric vdv = {.kind = LHD_METRIC_VDV8};
+      out->g[j] = r.exposure.vdv_m_s175 - c->limit;
+      if (!isfinite(out->g[j])) status = LHD_EINVAL;
+      for (size_t q = 0; t && t->valid && !status && q < t->n; q++)
+        t->dg[j][q] = metric_derivative(&v, &r, ens, &vdv, q);
+      out->g_scale[j] = c->limit;
+      break;
+    }
     case LHD_CONSTRAINT_DAMPING_RATIO:
       status = model_constraint(&lc, p->ensemble, c, &out->g[j], diag);
       /* the band's width, or the one bound given */
@@ -977,6 +1158,37 @@ static void perturbed_free(perturbed_designs *pd) {
   pd->n = 0;
 }
 
+/* Remove the rate probes' outputs (connections from n_connections on) from an ensemble result
+ * without derivatives: what a caller gets are the vehicle's own outputs. */
+static void drop_rate_probes(lhd_ensemble_result *r, size_t n_connections) {
+  size_t no = r->n_outputs, kept = 0;
+  for (size_t o = 0; o < no; o++) {
+    if ((size_t)r->outputs[o].connection >= n_connections) continue;
+    r->outputs[kept] = r->outputs[o];
+    for (size_t s = 0; s < r->n_scenarios; s++) {
+      r->output_rms[s * no + kept] = r->output_rms[s * no + o];
+      r->output_static[s * no + kept] = r->output_static[s * no + o];
+    }
+    kept++;
+  }
+  /* rows of `no` entries to rows of `kept` */
+  for (size_t s = 1; s < r->n_scenarios && kept < no; s++)
+    for (size_t o = 0; o < kept; o++) {
+      r->output_rms[s * kept + o] = r->output_rms[s * no + o];
+      r->output_static[s * kept + o] = r->output_static[s * no + o];
+    }
+  r->n_outputs = kept;
+}
+
+/* The vehicle a design is evaluated on: design x applied and, for an end_stop_impacts
+ * constraint, the rate probes added. */
+static int evaluated_vehicle(const lhd_design_problem *p, const double *x, lhd_vehicle *out) {
+  int status = lhd_design_apply(p, x, out);
+  if (!status && needs_rate_probes(p) && (status = add_rate_probes(p, out)))
+    lhd_vehicle_free(out);
+  return status;
+}
+
 static int perturbed_build(const lhd_design_problem *p, const double *x, perturbed_designs *pd) {
   memset(pd, 0, sizeof *pd);
   int status = LHD_OK;
@@ -987,10 +1199,10 @@ static int perturbed_build(const lhd_design_problem *p, const double *x, perturb
     size_t q = pd->n++;
     pd->var[q] = i;
     xs[i] = x[i] - h;
-    status = lhd_design_apply(p, xs, &pd->vehicles[2 * q]);
+    status = evaluated_vehicle(p, xs, &pd->vehicles[2 * q]);
     pd->span[q] = -xs[i];
     xs[i] = x[i] + h;
-    if (!status) status = lhd_design_apply(p, xs, &pd->vehicles[2 * q + 1]);
+    if (!status) status = evaluated_vehicle(p, xs, &pd->vehicles[2 * q + 1]);
     pd->span[q] += xs[i];
   }
   if (status) perturbed_free(pd);
@@ -1049,7 +1261,7 @@ static int design_evaluate(const lhd_design_problem *p, const double *x, lhd_des
   if (!p || !out) return LHD_EINVAL;
   memset(out, 0, sizeof *out);
   lhd_vehicle v;
-  int status = lhd_design_apply(p, x, &v);
+  int status = evaluated_vehicle(p, x, &v);
   if (status) {
     lhd_diag_set(diag, "cannot apply the design to the vehicle: %s", lhd_strerror(status));
     return out->status = status;
@@ -1126,6 +1338,7 @@ static int design_evaluate(const lhd_design_problem *p, const double *x, lhd_des
     if (status) lhd_ensemble_result_free(&governing);
     else *ensemble_out = governing;
   }
+  if (ensemble_out && !status) drop_rate_probes(ensemble_out, p->vehicle->n_connections);
   return out->status = status;
 }
 

@@ -18,8 +18,21 @@
  *    connection group's own mode along an axis: the mode that stores the largest share of its
  *    strain energy in those connections' springs along that axis (the seat's vertical
  *    suspension mode for seat, z), at the modes' default speed. It keeps a design to damping a
- *    real part can deliver (a seat damper near 0.2-0.5, an elastomer mount below about 0.2).
- * Each is the worst case over the scenarios (or load cases) of the ensemble.
+ *    real part can deliver (a seat damper near 0.2-0.5, an elastomer mount below about 0.2);
+ *  - end_stop_impacts (1/day): expected end-stop impacts of a connection group along an axis
+ *    per working day - the allowed number, the frequency-domain estimate of the time-domain
+ *    impact count: Rice's level-crossing rate of a Gaussian travel, nu = sigma_v / (2 pi sigma)
+ *    (exp(-b_c^2 / 2 sigma^2) + exp(-b_e^2 / 2 sigma^2)) per second (b_c, b_e the free travels
+ *    in compression and extension, sigma the r.m.s. travel, sigma_v that of its rate), summed
+ *    over the group's connections and over the scenarios times their hours. sigma_v comes from
+ *    a rate probe the evaluation adds across each such connection (a spring and a damper in
+ *    series, time constant 0.2 ms, at 1e-4 of the connection's damping, whose spring
+ *    deflection is 0.2 ms x the rate); ensemble results handed back leave its outputs out.
+ *  - vdv8 (m/s^1.75): the daily VDV's Gaussian estimate (highest axis) - limit, the
+ *    frequency-domain estimate of the time-domain VDV(8) (with the operator population, the
+ *    worst operator's);
+ * Each is the worst case over the scenarios (or load cases) of the ensemble (end_stop_impacts:
+ * their sum).
  *
  * With an operator population (lhd_ensemble.operators, lhd_operator.h) every design is evaluated
  * for each operator's seated mass: the objectives are the worst operator's or the weighted mean,
@@ -87,7 +100,8 @@ int lhd_metric_value(const lhd_vehicle *v, const lhd_ensemble_result *r, const l
 
 enum lhd_constraint_kind {
   LHD_CONSTRAINT_TRAVEL, LHD_CONSTRAINT_TYRE_LIFT_OFF, LHD_CONSTRAINT_STATIC_DEFLECTION,
-  LHD_CONSTRAINT_FREQUENCY_BAND, LHD_CONSTRAINT_DAMPING_RATIO
+  LHD_CONSTRAINT_FREQUENCY_BAND, LHD_CONSTRAINT_DAMPING_RATIO, LHD_CONSTRAINT_END_STOP_IMPACTS,
+  LHD_CONSTRAINT_VDV8
 };
 
 typedef struct {
@@ -96,11 +110,16 @@ typedef struct {
   char target[LHD_NAME_MAX];     /* connection parameter prefix, or body (frequency_band) */
   int direction;                 /* enum lhd_dof, default z */
   double sigma;                  /* travel / tyre, default 3 */
-  double limit;                  /* travel / static deflection, m (0: use fraction_of_stroke) */
+  double limit;                  /* travel / static deflection, m (0: use fraction_of_stroke);
+                                    vdv8: m/s^1.75 */
   double fraction_of_stroke;     /* travel: limit = fraction x the connection's stroke */
   int load_case;                 /* static deflection: load case index, -1 = every one used */
   double lower_hz, upper_hz;     /* frequency band to stay out of */
   double lower, upper;           /* damping ratio: the band to stay in (-inf / +inf: no bound) */
+  double impacts_per_day;        /* end_stop_impacts: the impacts allowed per day, >= 0 */
+  double compression_m, extension_m; /* end_stop_impacts: free travel from the static position
+                                    to the stop, m (0: half the connection's stroke, as the
+                                    simulation's default end-stops) */
   char column[LHD_COLUMN_MAX];   /* "seat_travel_m" */
 } lhd_constraint;
 
