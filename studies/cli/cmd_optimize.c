@@ -546,16 +546,24 @@ static void print_time_domain(const results *res) {
       feasible += lhd_shock_violation(&res->opt->problem, &td->front[i]) <=
                   res->opt->settings.feasibility_tol;
     }
-  printf("  front: %zu of %zu designs simulated without a failed run, %zu of them hold the "
-         "time-domain constraints (end-stop impacts, VDV(8))\n", verified, run->n_front, feasible);
+  const lhd_design_problem *problem = &res->opt->problem;
+  size_t judged = 0;
+  for (size_t c = 0; c < problem->n_constraints; c++)
+    judged += lhd_shock_judges(&problem->constraints[c]) != 0;
+  if (judged)
+    printf("  front: %zu of %zu designs simulated without a failed run, %zu of them hold the "
+           "time-domain constraints (end-stop impacts, VDV(8))\n", verified, run->n_front,
+           feasible);
+  else
+    printf("  front: %zu of %zu designs simulated without a failed run (no time-domain "
+           "constraint in the study)\n", verified, run->n_front);
   if (!td->polished) return;
-  const lhd_design_problem *p = &res->opt->problem;
   print_td_line("polished", &td->polish_result_td);
   printf("  polish: %zu designs simulated, %zu moves, final step %.3g of the range; %s\n",
          td->polish_evaluations, td->polish_moves, td->polish_final_step,
          td->polish_feasible ? "feasible" : "NOT feasible (polished.csv)");
-  for (size_t i = 0; i < p->n_vars; i++)
-    printf("    %-30s %14.6g -> %14.6g\n", p->vars[i].column, td->polish_start.x[i],
+  for (size_t i = 0; i < problem->n_vars; i++)
+    printf("    %-30s %14.6g -> %14.6g\n", problem->vars[i].column, td->polish_start.x[i],
            td->polish_result.x[i]);
 }
 
