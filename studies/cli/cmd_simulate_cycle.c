@@ -115,7 +115,7 @@ static void phases_row(FILE *out, const char *name, size_t index, const char *lo
 static int write_phases(const cycle_run *r, FILE *out) {
   const lhd_vehicle *veh = &r->study.vehicle;
   fputs("phase,index,load_case,start_s,duration_s,speed_m_per_s,distance_m,obstacles", out);
-  static const char *const groups[] = {"aw_%s_m_per_s2", "vdv_%s_m_per_s1.75",
+  static const char *const groups[] = {"aw_%s_m_per_s2", "vdv_%s_m_per_s1_75",
                                        "mtvv_%s_m_per_s2", "peak_%s_m_per_s2",
                                        "crest_factor_%s"};
   for (size_t g = 0; g < 5; g++)

@@ -37,10 +37,10 @@ T = sum(float(p["duration_s"]) for p in ph)
 assert abs(T - float(cy["duration_s"])) < 1e-9 and abs(T - 173) < 1e-9
 for a in "xyz":
     aw = math.sqrt(sum(float(p[f"aw_{a}_m_per_s2"]) ** 2 * float(p["duration_s"]) for p in ph) / T)
-    vdv = sum(float(p[f"vdv_{a}_m_per_s1.75"]) ** 4 for p in ph) ** 0.25
+    vdv = sum(float(p[f"vdv_{a}_m_per_s1_75"]) ** 4 for p in ph) ** 0.25
     mtvv = max(float(p[f"mtvv_{a}_m_per_s2"]) for p in ph)
     assert abs(aw / float(cy[f"aw_{a}_m_per_s2"]) - 1) < 1e-12, a
-    assert abs(vdv / float(cy[f"vdv_{a}_m_per_s1.75"]) - 1) < 1e-12, a
+    assert abs(vdv / float(cy[f"vdv_{a}_m_per_s1_75"]) - 1) < 1e-12, a
     assert mtvv == float(cy[f"mtvv_{a}_m_per_s2"]), a
 dz = sum(float(p["dz_m_per_s2"]) ** 6 for p in ph) ** (1 / 6)
 assert abs(dz / float(cy["dz_m_per_s2"]) - 1) < 1e-12
@@ -52,7 +52,7 @@ assert m["cycle"]["name"] == "lhd_cycle" and len(m["phases"]) == 7 and m["sample
 day, td = m["daily"], 7 * 3600.0
 k = {"x": 1.4, "y": 1.4, "z": 1.0}
 a8 = {a: k[a] * float(cy[f"aw_{a}_m_per_s2"]) * math.sqrt(td / 28800) for a in "xyz"}
-v8 = {a: k[a] * float(cy[f"vdv_{a}_m_per_s1.75"]) * (td / T) ** 0.25 for a in "xyz"}
+v8 = {a: k[a] * float(cy[f"vdv_{a}_m_per_s1_75"]) * (td / T) ** 0.25 for a in "xyz"}
 assert abs(day["a8"] / max(a8.values()) - 1) < 1e-12 and day["a8_axis"] == max(a8, key=a8.get)
 assert abs(day["vdv8"] / max(v8.values()) - 1) < 1e-12
 for a in "xyz":
@@ -68,7 +68,7 @@ import csv, json, sys
 w = json.load(open(sys.argv[1]))["axes"]
 cy = list(csv.DictReader(open(sys.argv[2])))[-1]
 for a in "xyz":
-    for key, col in (("weighted_rms", f"aw_{a}_m_per_s2"), ("vdv", f"vdv_{a}_m_per_s1.75"),
+    for key, col in (("weighted_rms", f"aw_{a}_m_per_s2"), ("vdv", f"vdv_{a}_m_per_s1_75"),
                      ("mtvv", f"mtvv_{a}_m_per_s2"), ("peak", f"peak_{a}_m_per_s2")):
         x, y = float(cy[col]), w[a][key]
         assert abs(x - y) <= 1e-9 * abs(y), (a, key, x, y)
