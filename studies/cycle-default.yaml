@@ -3,10 +3,13 @@
 # The scenarios are those of default.yaml (the stationary view of the same shift); the cycle
 # below strings the work together as the operator does it, with the shocks a stationary
 # spectrum cannot hold: the stall in the muck pile, shuttle reversals, braking, potholes and
-# rocks. Every duration, speed, road event and pulse is an assumption for a typical 150-200 m
-# ramp-free tramming distance (replace them with a time study of your mine); speeds are within
-# the machine's gears (reference/r1700g.csv: forward 4.7 / 8.3 / 14.3 km/h in gears 1-3,
-# reverse 5.4 / 9.4 km/h in gears 1-2).
+# rocks. Every duration, speed, road event and pulse is an assumption for a ramp-free
+# tramming distance of about 230 m each way (replace them with a time study of your mine);
+# speeds are within the machine's gears (reference/r1700g.csv: forward 4.7 / 8.3 / 14.3 km/h
+# in gears 1-3, reverse 5.4 / 9.4 km/h in gears 1-2). A braking or traction pulse changes the
+# speed by deceleration x (duration - rise): each is sized to the speed change at its place
+# (to or from standstill at the phase's speed). Loading is short here (two settling passes);
+# a real fill often takes several passes.
 name: cycle-default
 description: R1700G-class LHD, one load-haul-dump cycle in the time domain
 vehicle: vehicles/r1700g.yaml
@@ -32,13 +35,14 @@ cycles:
         load_case: empty
         speed_kmh: 4.7        # first gear (r1700g.csv)
         road: D               # broken rock at the draw point (assumption, as default.yaml)
+        braking: {deceleration: -1.0, start: 0.0, duration: 1.8, rise: 0.5}  # pulling away: 1.3 m/s
         bucket_entry:         # the pile stops the bucket: rearward force at the bucket, the
           force: 90000        # tyres push with the same force (N; assumption: two thirds of
           start: 4.0          # the traction limit 0.35-0.4 x 38.5 t empty mass (r1700g.csv)
-          duration: 2.0       # x g = 130-150 kN on a dry floor)
-          rise: 0.5
+          duration: 2.0       # x g = 130-150 kN, a wet broken-rock floor; a dry rock floor
+          rise: 0.5           # grips better, so the force is on the low side)
       - name: dig
-        duration: 8
+        duration: 12          # the last settling pass at 7 s rings down before the load case changes
         load_case: empty
         speed_kmh: 0          # standing: the bucket is crowded and racked back
         operating_forces: {traction: 0, lateral: 0}   # no tramming fluctuation while standing
@@ -57,12 +61,13 @@ cycles:
         speed_kmh: 5.4        # reverse first gear (r1700g.csv)
         road: D
         braking:              # shuttle reversal: pulling away in reverse accelerates the
-          - {deceleration: 1.2, start: 0.0, duration: 2.5, rise: 0.5}    # machine rearward,
-          - {deceleration: -1.5, start: 8.0, duration: 2.0, rise: 0.4}   # braking it forward
+          - {deceleration: 1.0, start: 0.0, duration: 2.0, rise: 0.5}    # machine rearward,
+          - {deceleration: -1.0, start: 8.1, duration: 1.9, rise: 0.4}   # braking it: 1.5 m/s
       - name: haul_loaded
         duration: 75
         load_case: loaded_tramming
         speed_kmh: 10
+        braking: {deceleration: -1.0, start: 0.0, duration: 3.3, rise: 0.5}  # pulling away: 2.8 m/s
         events:
           # potholes and spilled rocks (assumptions), written as the profile a tyre's centre
           # follows: a 26.5R25 (1.75 m, r1700g.yaml) bridges a short hole and rides up a rock
@@ -76,7 +81,7 @@ cycles:
         duration: 4
         load_case: loaded_tramming
         speed_kmh: 5
-        braking: {deceleration: 1.8, start: 0.5, duration: 2.5, rise: 0.5}
+        braking: {deceleration: 1.4, start: 0.5, duration: 2.5, rise: 0.5}  # from 10 km/h: 2.8 m/s
       - name: dump
         duration: 10
         load_case: loaded_tramming
@@ -88,8 +93,8 @@ cycles:
         load_case: empty
         speed_kmh: 14
         braking:
-          - {deceleration: -1.0, start: 0.0, duration: 3.0, rise: 0.5}   # pulling away
-          - {deceleration: 2.0, start: 56.0, duration: 3.0, rise: 0.5}   # braking at the pile
+          - {deceleration: -1.0, start: 0.0, duration: 4.4, rise: 0.5}   # pulling away: 3.9 m/s
+          - {deceleration: 1.55, start: 56.0, duration: 3.0, rise: 0.5}  # braking at the pile
         events:
           - {shape: half_sine, height: -0.03, length: 1.5, track: both,
              spacing: {distribution: exponential, mean: 50}}
