@@ -97,6 +97,36 @@ static int time_cases(const lhd_study *st, const lhd_design_problem *p, double s
   return 0;
 }
 
+/* Time the cases and print them: one "design" line of medians of `blocks` blocks (blocks > 0,
+ * for bench/run), else the readable report over `seconds`. Returns 0, or 1 when a case fails. */
+static int run_cases(const lhd_study *st, const lhd_design_problem *p, const char *label,
+                     double seconds, long blocks) {
+  double t_case[4];
+  if (blocks) {
+    double b[4][BENCH_BLOCKS_MAX];
+    for (long k = 0; k < blocks; k++) {
+      if (time_cases(st, p, 0.0, 1, t_case)) return 1;
+      for (size_t c = 0; c < 4; c++) b[c][k] = t_case[c];
+    }
+    printf("design %.*s %.6f %.6f %.6f %.6f %zu %zu\n", (int)(strchr(label, '=') - label), label,
+           1e3 * bench_median(b[0], (size_t)blocks), 1e3 * bench_median(b[1], (size_t)blocks),
+           1e3 * bench_median(b[2], (size_t)blocks), 1e3 * bench_median(b[3], (size_t)blocks),
+           p->n_vars, p->n_constraints);
+    return 0;
+  }
+  if (time_cases(st, p, seconds, 0, t_case)) return 1;
+  double ens = t_case[0], des = t_case[1], grad = t_case[2];
+  printf("ensemble (%zu scenarios, covariance): %.3f ms CPU\n", st->ensemble.n_scenarios,
+         1e3 * ens);
+  printf("design evaluation (%zu operators, %zu constraints): %.3f ms CPU = %.2f ensembles\n",
+         st->ensemble.operators.n, p->n_constraints, 1e3 * des, des / ens);
+  printf(
+      "design evaluation with its gradient (%zu variables): %.3f ms CPU = %.2f design "
+      "evaluations = %.2f ensembles (central differences: %zu design evaluations)\n",
+      p->n_vars, 1e3 * grad, grad / des, grad / ens, 2 * p->n_vars + 1);
+  return 0;
+}
+
 int main(int argc, char **argv) {
   cli_threads_single_blas(argv); /* as the lhdopt CLI runs */
   long blocks = 0;
@@ -125,28 +155,8 @@ int main(int argc, char **argv) {
   }
   lhd_design_problem p = opt.problem;
   p.threads = 1;
-  double t_case[4];
-  if (blocks) {
-    double b[4][BENCH_BLOCKS_MAX];
-    for (long k = 0; k < blocks; k++) {
-      if (time_cases(&st, &p, 0.0, 1, t_case)) return 1;
-      for (size_t c = 0; c < 4; c++) b[c][k] = t_case[c];
-    }
-    printf("design %.*s %.6f %.6f %.6f %.6f %zu %zu\n", (int)(strchr(label, '=') - label),
-           label, 1e3 * bench_median(b[0], (size_t)blocks), 1e3 * bench_median(b[1], (size_t)blocks),
-           1e3 * bench_median(b[2], (size_t)blocks), 1e3 * bench_median(b[3], (size_t)blocks), p.n_vars,
-           p.n_constraints);
-    lhd_study_free(&st);
-    return 0;
-  }
-  if (time_cases(&st, &p, seconds, 0, t_case)) return 1;
-  double ens = t_case[0], des = t_case[1], grad = t_case[2];
-  printf("ensemble (%zu scenarios, covariance): %.3f ms CPU\n", st.ensemble.n_scenarios, 1e3 * ens);
-  printf("design evaluation (%zu operators, %zu constraints): %.3f ms CPU = %.2f ensembles\n",
-         st.ensemble.operators.n, p.n_constraints, 1e3 * des, des / ens);
-  printf("design evaluation with its gradient (%zu variables): %.3f ms CPU = %.2f design "
-         "evaluations = %.2f ensembles (central differences: %zu design evaluations)\n",
-         p.n_vars, 1e3 * grad, grad / des, grad / ens, 2 * p.n_vars + 1);
+  int status = run_cases(&st, &p, label, seconds, blocks);
+  lhd_optimization_free(&opt);
   lhd_study_free(&st);
-  return 0;
+  return status;
 }

@@ -88,13 +88,13 @@ static int ensemble_exposure(const lhd_ensemble *ensemble, lhd_ensemble_result *
 }
 
 /* Road level `scale` of the template r (the scenarios' statuses, outputs and static values)
- * from the variance parts, [s * stride + y] the road's and [s * stride + ny + y] the forces'
- * (ny = 3 + outputs), into *out. */
+ * from the variance parts, [s * stride + y] the road's and [s * stride + stride / 2 + y] the
+ * forces' (y over the three seat axes, then the outputs), into *out. */
 static int level_result(const lhd_ensemble *ensemble, const lhd_ensemble_result *r,
                         const double *parts, size_t stride, double scale,
                         lhd_ensemble_result *out) {
   memset(out, 0, sizeof *out);
-  size_t ns = r->n_scenarios, no = r->n_outputs, ny = 3 + no;
+  size_t ns = r->n_scenarios, no = r->n_outputs;
   out->n_scenarios = ns;
   out->n_outputs = no;
   out->outputs = malloc((no ? no : 1) * sizeof *out->outputs);
@@ -117,7 +117,7 @@ static int level_result(const lhd_ensemble *ensemble, const lhd_ensemble_result 
   memcpy(out->output_static, r->output_static, ns * no * sizeof *out->output_static);
   for (size_t s = 0; s < ns; s++) {
     if (r->status[s]) continue;
-    const double *road = parts + s * stride, *force = road + ny;
+    const double *road = parts + s * stride, *force = road + stride / 2;
     for (size_t a = 0; a < 3; a++)
       out->aw_m_s2[s][a] = sqrt(fmax(scale * road[a] + force[a], 0.0));
     for (size_t o = 0; o < no; o++)
@@ -224,7 +224,8 @@ static int ensemble_run(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble
   size_t ny = 3 + no;
   double *d_rms = NULL, *parts = NULL;
   unsigned char *need = NULL;
-  /* road levels: each scenario's variance parts, the road's and the forces', for its outputs */
+  /* road levels: each scenario's variance parts, the road's in the first half of its stride,
+   * the forces' in the second, for its model's outputs (zeros beyond them, as in the result) */
   size_t stride = 0;
   for (size_t m = 0; n_levels && m < nm; m++)
     if (2 * (3 + n_outs[m]) > stride) stride = 2 * (3 + n_outs[m]);
@@ -302,7 +303,7 @@ static int ensemble_run(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble
       if (r.status[s]) tangent = 0;
     }
     if (parts) {
-      double *road = parts + s * stride, *force = road + 3 + n_outs[m];
+      double *road = parts + s * stride, *force = road + stride / 2;
       r.status[s] = lhd_response_variance_parts(v, &models[m], outs[m], n_outs[m], &in, method,
                                                 road, force, &res.grid_points);
     } else if (!tangent) {

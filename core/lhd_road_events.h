@@ -50,12 +50,15 @@ typedef struct {
 void lhd_road_obstacle_eval(const lhd_road_obstacle *obstacle, double x_m, double *z_m,
                             double *slope);
 
+#define LHD_ROAD_EVENTS_MAX 1000000u /* positions one event set may place */
+
 /* Positions along [0, length_m) drawn with a spacing distribution of mean gap mean_m (fixed:
  * mean, 2 mean, ...; uniform: gaps uniform in (0, 2 mean); exponential: gaps -mean ln U, a
  * Poisson process) from `seed` and `stream` (independent streams per event set), the first at
  * one gap from 0; only positions below length_m - clear_m are kept (an obstacle ends on its
  * path). *out is malloc'd (NULL when none), *n its count. Errors: LHD_EINVAL (mean not > 0,
- * length or clear negative or not finite), LHD_ENOMEM, LHD_ERANGE (more than 1e6 positions). */
+ * length or clear negative or not finite), LHD_ENOMEM, LHD_ERANGE (more than LHD_ROAD_EVENTS_MAX
+ * positions). */
 int lhd_road_spacing_place(enum lhd_road_spacing distribution, double mean_m, double length_m,
                            double clear_m, uint64_t seed, uint64_t stream, double **out,
                            size_t *n);

@@ -8,7 +8,6 @@
 #include "lhd_constants.h"
 #include "lhd_error.h"
 
-#define PLACE_MAX 1000000u
 
 struct lhd_path_road {
   const lhd_profile *profile;
@@ -65,7 +64,7 @@ int lhd_road_spacing_place(enum lhd_road_spacing dist, double mean, double lengt
                                                : -mean * log(uniform01(&state));
     pos += gap;
     if (!(pos < length - clear)) break;
-    if (count == PLACE_MAX) {
+    if (count == LHD_ROAD_EVENTS_MAX) {
       free(x);
       return LHD_ERANGE;
     }

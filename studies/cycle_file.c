@@ -45,18 +45,26 @@ static int road_defaults(lhd_yaml_reader *r, const lhd_yaml_cursor *root, lhd_ro
   return status;
 }
 
-/* A trapezoid pulse {KEY: value, start, duration, rise}. */
+/* A trapezoid pulse {KEY: value, start, duration, rise}, its value within [lowest, highest]
+ * (`what` names the bound in the message). */
 static int parse_pulse(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const char *key,
-                       double phase_s, lhd_cycle_pulse *out) {
+                       double lowest, double highest, const char *what, double phase_s,
+                       lhd_cycle_pulse *out) {
   const char *keys[] = {key, "start", "duration", "rise", "source", NULL};
   lhd_yaml_cursor v;
   int status = lhd_yaml_expect_mapping(r, c, keys);
   if (!status) status = lhd_yaml_child(r, c, key, true, &v);
   if (!status) status = lhd_yaml_number(r, &v, &out->value);
+  if (!status && !(out->value >= lowest && out->value <= highest))
+    status = lhd_yaml_error(r, &v, "%s %g is outside %g .. %g (%s)", key, out->value, lowest,
+                            highest, what);
   out->start_s = 0.0;
-  out->duration_s = phase_s;
   out->rise_s = 0.0;
   if (!status) status = lhd_yaml_opt_nonnegative(r, c, "start", &out->start_s);
+  if (!status && !(out->start_s < phase_s))
+    status = lhd_yaml_error(r, c, "the pulse starts at %g s, not within the phase (%g s)",
+                            out->start_s, phase_s);
+  out->duration_s = phase_s - out->start_s; /* default: to the phase's end */
   if (!status) status = lhd_yaml_child(r, c, "duration", false, &v);
   if (!status && v.node) status = lhd_yaml_positive(r, &v, &out->duration_s);
   if (!status) status = lhd_yaml_opt_nonnegative(r, c, "rise", &out->rise_s);
@@ -70,8 +78,8 @@ static int parse_pulse(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const char 
 }
 
 static int parse_pulses(lhd_yaml_reader *r, const lhd_yaml_cursor *phase, const char *list_key,
-                        const char *value_key, double phase_s, lhd_cycle_pulse **out,
-                        size_t *n) {
+                        const char *value_key, double lowest, double highest, const char *what,
+                        double phase_s, lhd_cycle_pulse **out, size_t *n) {
   lhd_yaml_cursor list;
   int status = lhd_yaml_child(r, phase, list_key, false, &list);
   if (status || !list.node) return status;
@@ -86,7 +94,8 @@ static int parse_pulses(lhd_yaml_reader *r, const lhd_yaml_cursor *phase, const 
   for (size_t i = 0; i < count && !status; i++) {
     lhd_yaml_cursor item = list;
     if (!single) status = lhd_yaml_item(r, &list, i, &item);
-    if (!status) status = parse_pulse(r, &item, value_key, phase_s, &(*out)[i]);
+    if (!status)
+      status = parse_pulse(r, &item, value_key, lowest, highest, what, phase_s, &(*out)[i]);
   }
   return status;
 }
@@ -143,9 +152,13 @@ static int parse_events(lhd_yaml_reader *r, const lhd_yaml_cursor *phase, lhd_cy
         status = lhd_yaml_error(r, &at, "more than %d positions", EXPLICIT_POSITIONS_MAX);
       if (!status && !(e->at_m = calloc(n ? n : 1, sizeof *e->at_m))) status = LHD_ENOMEM;
       e->n_at = n;
+      const double path_m = p->speed_m_s * p->duration_s;
       for (size_t k = 0; k < n && !status; k++) {
         status = lhd_yaml_item(r, &at, k, &v);
         if (!status) status = lhd_yaml_nonnegative(r, &v, &e->at_m[k]);
+        if (!status && e->at_m[k] + e->length_m > path_m)
+          status = lhd_yaml_error(r, &v, "the obstacle at %g m ends after the phase's %g m of "
+                                  "path (speed x duration)", e->at_m[k], path_m);
       }
     }
     if (!status && sp.node) {
@@ -166,6 +179,11 @@ static int parse_events(lhd_yaml_reader *r, const lhd_yaml_cursor *phase, lhd_cy
       if (!status && e->mean_m < e->length_m)
         status = lhd_yaml_error(r, &v, "mean spacing %g m is shorter than the obstacle (%g m)",
                                 e->mean_m, e->length_m);
+      if (!status && p->speed_m_s * p->duration_s / e->mean_m > 0.5 * LHD_ROAD_EVENTS_MAX)
+        status = lhd_yaml_error(r, &v, "mean spacing %g m places about %.3g obstacles on the "
+                                "phase's path, more than %u", e->mean_m,
+                                p->speed_m_s * p->duration_s / e->mean_m,
+                                LHD_ROAD_EVENTS_MAX / 2);
     }
   }
   if (!status && count && p->speed_m_s == 0.0)
@@ -209,15 +227,21 @@ static int parse_phase(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const lhd_s
   }
   if (!status) status = lhd_study_parse_force_scales(r, c, veh, p->force_scale);
   if (!status) status = parse_events(r, c, p);
+  /* plausibility: no tyre grips a rock floor with more than its load (friction coefficient
+   * below 1), so neither a deceleration nor a pile's resistance beyond 1 g of the heaviest load
+   * case is a machine's */
+  double heaviest_kg = 0.0;
+  for (size_t l = 0; l < veh->n_load_cases; l++)
+    heaviest_kg = fmax(heaviest_kg, veh->load_cases[l].payload_mass_kg);
+  for (size_t b = 0; b < veh->n_bodies; b++) heaviest_kg += veh->bodies[b].mass_kg;
+  const double g = veh->gravity_m_per_s2;
   if (!status)
-    status = parse_pulses(r, c, "braking", "deceleration", p->duration_s, &p->braking,
-                          &p->n_braking);
+    status = parse_pulses(r, c, "braking", "deceleration", -g, g, "m/s^2, at most 1 g either way",
+                          p->duration_s, &p->braking, &p->n_braking);
   if (!status)
-    status = parse_pulses(r, c, "bucket_entry", "force", p->duration_s, &p->bucket_entry,
-                          &p->n_bucket_entry);
-  for (size_t i = 0; i < p->n_bucket_entry && !status; i++)
-    if (!(p->bucket_entry[i].value >= 0.0))
-      status = lhd_yaml_error(r, c, "bucket_entry force must be >= 0 N (rearward on the bucket)");
+    status = parse_pulses(r, c, "bucket_entry", "force", 0.0, heaviest_kg * g,
+                          "N, rearward on the bucket and at most the loaded machine's weight",
+                          p->duration_s, &p->bucket_entry, &p->n_bucket_entry);
   if (!status) status = lhd_yaml_child(r, c, "bucket", false, &v);
   if (!status && v.node) {
     p->bucket_spec.bucket.body = -1;

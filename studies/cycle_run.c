@@ -26,6 +26,8 @@ typedef struct {
   const lhd_path_road *road;
   double x0_m, speed_m_s;      /* the phase's path start and speed */
   double t0_s;                 /* the phase's start on the cycle clock */
+  size_t delivered;            /* samples of the cycle handed to the sink so far */
+  double rate_hz;              /* output rate: sample k of the cycle is at k / rate */
   size_t phase;
   lhd_wbv_axis *axes[LHD_WBV_AXES];
   lhd_iso2631_5_z *dose;
@@ -51,7 +53,7 @@ static int on_sample(const lhd_simulate_sample *s, void *user) {
   if (cs->feed_status) return 1;
   if (!cs->sink) return 0;
   lhd_simulate_sample g = *s;
-  g.t_s = cs->t0_s + s->t_s;
+  g.t_s = (double)cs->delivered++ / cs->rate_hz; /* exact, unlike phase start + phase time */
   return cs->sink(cs->phase, &g, cs->sink_user);
 }
 
@@ -178,6 +180,7 @@ int lhd_cycle_run(const lhd_study *study, const lhd_simulation_spec *spec, const
   res->phases = calloc(cy->n_phases, sizeof *res->phases);
   cycle_state cs;
   memset(&cs, 0, sizeof cs);
+  cs.rate_hz = rate;
   lhd_model model0, model;
   memset(&model0, 0, sizeof model0);
   memset(&model, 0, sizeof model);

@@ -292,6 +292,7 @@ static void test_default_vehicle(void **state) {
   assert_int_equal(lhd_design_gradient(&p, x, 1e-5, &e2, df2, dg2, NULL), LHD_OK);
   assert_memory_equal(df1, df2, 2 * n * sizeof *df1);
   assert_memory_equal(dg1, dg2, m * n * sizeof *dg1);
+  lhd_optimization_free(&opt);
   lhd_study_free(&st);
 }
 

@@ -148,7 +148,7 @@ static void json_part(lhd_json *j, const lhd_cycle_part *p) {
   lhd_json_member_integer(j, "lift_offs", (long long)p->lift_offs);
   lhd_json_member_number(j, "dz_m_per_s2", p->dz_m_s2);
   lhd_json_member_integer(j, "peaks", (long long)p->peaks);
-  lhd_json_member_number(j, "sum_peak6", p->sum_peak6);
+  lhd_json_member_number(j, "sum_peak6_m6_per_s12", p->sum_peak6);
   lhd_json_member_integer(j, "steps", p->steps);
   lhd_json_member_integer(j, "rhs_evals", p->rhs_evals);
 }

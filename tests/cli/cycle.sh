@@ -7,7 +7,7 @@ source "$(dirname "$0")/lib.bash" "$@"
 # the README-style command on the bundled cycle
 expect_status 0 -- "$LHDOPT" simulate cycle-default.yaml --scenario lhd_cycle --out "$WORK/c1"
 cp "$WORK/out" "$WORK/c1.out"
-expect_grep "$WORK/c1.out" "study cycle-default, vehicle r1700g, cycle lhd_cycle: 7 phases, 173 s"
+expect_grep "$WORK/c1.out" "study cycle-default, vehicle r1700g, cycle lhd_cycle: 7 phases, 177 s"
 expect_grep "$WORK/c1.out" "a day of 7 h of this cycle"
 expect_grep "$WORK/c1.out" "ISO 2631-5 (z): Dz"
 expect_grep "$WORK/c1/timeseries.csv" \
@@ -18,7 +18,7 @@ import csv, json, math, sys
 d = sys.argv[1]
 rows = list(csv.reader(open(d + "/timeseries.csv")))
 head, rows = rows[0], rows[1:]
-assert len(rows) == 173 * 500, len(rows)
+assert len(rows) == 177 * 500, len(rows)
 assert all(all(c != "" for c in r) for r in rows)
 # the cycle clock is continuous and the phase index runs 1..7 in order
 for i in (0, 1, 2999, 3000, 50000, len(rows) - 1):
@@ -34,7 +34,7 @@ assert [p["phase"] for p in P] == ["enter_pile", "dig", "reverse_out", "haul_loa
                                    "brake_to_dump", "dump", "return_empty", "cycle"]
 ph, cy = P[:-1], P[-1]
 T = sum(float(p["duration_s"]) for p in ph)
-assert abs(T - float(cy["duration_s"])) < 1e-9 and abs(T - 173) < 1e-9
+assert abs(T - float(cy["duration_s"])) < 1e-9 and abs(T - 177) < 1e-9
 for a in "xyz":
     aw = math.sqrt(sum(float(p[f"aw_{a}_m_per_s2"]) ** 2 * float(p["duration_s"]) for p in ph) / T)
     vdv = sum(float(p[f"vdv_{a}_m_per_s1_75"]) ** 4 for p in ph) ** 0.25
@@ -48,7 +48,7 @@ assert sum(int(p["end_stop_impacts"]) for p in ph) == int(cy["end_stop_impacts"]
 assert int(cy["obstacles"]) > 0
 # daily values over the cycle's 7 h
 m = json.load(open(d + "/metrics.json"))
-assert m["cycle"]["name"] == "lhd_cycle" and len(m["phases"]) == 7 and m["samples"] == 173 * 500
+assert m["cycle"]["name"] == "lhd_cycle" and len(m["phases"]) == 7 and m["samples"] == 177 * 500
 day, td = m["daily"], 7 * 3600.0
 k = {"x": 1.4, "y": 1.4, "z": 1.0}
 a8 = {a: k[a] * float(cy[f"aw_{a}_m_per_s2"]) * math.sqrt(td / 28800) for a in "xyz"}
@@ -88,7 +88,7 @@ cycles:
     road: C
     phases:
       - {name: go, duration: 2, load_case: loaded_tramming, speed_kmh: 8,
-         events: [{shape: half_sine, height: -0.03, length: 1.2, at: [2.0, 9.0]}],
+         events: [{shape: half_sine, height: -0.03, length: 1.2, at: [1.0, 3.0]}],
          braking: {deceleration: 1.5, start: 0.5, duration: 1.0, rise: 0.2}}
       - {name: stop, duration: 1, load_case: empty, speed_kmh: 0}
 Y
@@ -117,4 +117,17 @@ expect_status 1 -- "$LHDOPT" simulate "$WORK/study/bad2.yaml" --scenario shuttle
 expect_grep "$WORK/err" "bad2.yaml:11:"
 expect_grep "$WORK/err" "(key cycles[0].phases[0].speed_kmh)"
 expect_no_file "$WORK/bad2"
+# an obstacle beyond the phase's 4.44 m of path, a deceleration no tyre delivers, a pulse
+# starting after its phase
+for edit in "s/at: \[1.0, 3.0\]/at: [1.0, 4.0]/|12:|events[0].at[1]|ends after the phase's" \
+            "s/deceleration: 1.5,/deceleration: 90,/|13:|braking.deceleration|outside -9.80665 .. 9.80665" \
+            "s/start: 0.5, duration: 1.0,/start: 2.5,/|13:|braking|not within the phase"; do
+  IFS='|' read -r expr where key what <<< "$edit"
+  sed "$expr" "$WORK/study/study.yaml" > "$WORK/study/bad3.yaml"
+  expect_status 1 -- "$LHDOPT" simulate "$WORK/study/bad3.yaml" --scenario shuttle --out "$WORK/bad3"
+  expect_grep "$WORK/err" "bad3.yaml:$where"
+  expect_grep "$WORK/err" "(key cycles[0].phases[0].$key)"
+  expect_grep "$WORK/err" "$what"
+  expect_no_file "$WORK/bad3"
+done
 finish
