@@ -184,6 +184,17 @@ int cli_stage_file(lhd_output_dir *od, const char *command, const char *name, cl
   return status;
 }
 
+int cli_stage_stream(lhd_output_dir *od, const char *command, const char *name,
+                     lhd_atomic_file **out) {
+  char path[4096];
+  int status = lhd_output_dir_path(od, name, path, sizeof path);
+  if (!status) status = lhd_atomic_file_open(path, out);
+  if (status)
+    cli_error("%s: cannot write %s/%s: %s", command, lhd_output_dir_target(od), name,
+              lhd_atomic_file_strerror(status, errno));
+  return status;
+}
+
 int cli_settings_add(cli_settings *settings, const char *command, const char *arg) {
   const char *eq = strchr(arg, '=');
   double value;

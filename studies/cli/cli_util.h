@@ -5,6 +5,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "lhd_atomic_file.h"
 #include "lhd_output_dir.h"
 #include "lhd_vehicle.h"
 
@@ -60,6 +61,12 @@ int cli_write_matrix_csv(const char *path, const double *a, size_t rows, size_t 
 typedef int (*cli_writer_fn)(FILE *out, const void *ctx);
 int cli_stage_file(lhd_output_dir *od, const char *command, const char *name, cli_writer_fn write,
                    const void *ctx);
+
+/* Open file NAME of the staged output folder od for writing while a run goes on (a time
+ * series); commit or abort it with lhd_atomic_file_commit / _abort before the folder. Reports
+ * its own error as cli_stage_file. Returns 0 or the status. */
+int cli_stage_stream(lhd_output_dir *od, const char *command, const char *name,
+                     lhd_atomic_file **out);
 
 /* Named parameters set on the command line: --set NAME=VALUE, repeatable, applied to the
  * loaded vehicle (lhd_vehicle_param_set: "seat.kz=6000", "cab_mount.cz=1500"; a stiffness or

@@ -180,7 +180,8 @@ static void csv_header(const run *r, FILE *out) {
   fputc('\n', out);
 }
 
-static int write_metrics(const run *r, FILE *out) {
+static int write_metrics(FILE *out, const void *ctx) {
+  const run *r = ctx;
   const lhd_vehicle *veh = &r->study.vehicle;
   const lhd_simulate_run_setup *su = &r->setup;
   const lhd_simulate_result *res = &r->res.sim;
@@ -422,8 +423,8 @@ int lhd_cmd_simulate(int argc, char **argv) {
   }
   /* both files are staged and replace the folder together (lhd_output_dir.h) */
   lhd_output_dir *od = NULL;
-  lhd_atomic_file *ts = NULL, *mf = NULL;
-  char ts_path[4096] = "", mf_path[4096] = "";
+  lhd_atomic_file *ts = NULL;
+  char ts_path[4096] = "";
   int rc;
   if (o.out_dir) {
     if ((rc = lhd_output_dir_begin(o.out_dir, &od)) != LHD_OK) {
@@ -433,12 +434,7 @@ int lhd_cmd_simulate(int argc, char **argv) {
       return LHD_EXIT_FAILURE;
     }
     cli_join_path(ts_path, sizeof ts_path, o.out_dir, "timeseries.csv");
-    cli_join_path(mf_path, sizeof mf_path, o.out_dir, "metrics.json");
-    char staged[4096];
-    rc = lhd_output_dir_path(od, "timeseries.csv", staged, sizeof staged);
-    if (!rc) rc = lhd_atomic_file_open(staged, &ts);
-    if (rc) {
-      cli_error("simulate: cannot write %s: %s", ts_path, lhd_atomic_file_strerror(rc, errno));
+    if (cli_stage_stream(od, "simulate", "timeseries.csv", &ts)) {
       lhd_output_dir_abort(od);
       run_free(&r);
       return LHD_EXIT_FAILURE;
@@ -465,18 +461,11 @@ int lhd_cmd_simulate(int argc, char **argv) {
     return LHD_EXIT_FAILURE;
   }
   if (o.out_dir) {
-    const char *failed_path = ts_path;
     r.csv = NULL;
-    rc = lhd_atomic_file_commit(ts);
-    if (!rc) {
-      char staged[4096];
-      failed_path = mf_path;
-      rc = lhd_output_dir_path(od, "metrics.json", staged, sizeof staged);
-      if (!rc) rc = lhd_atomic_file_open(staged, &mf);
-      if (!rc) rc = lhd_atomic_file_finish(mf, write_metrics(&r, lhd_atomic_file_stream(mf)));
-    }
+    if ((rc = lhd_atomic_file_commit(ts)))
+      cli_error("simulate: cannot write %s: %s", ts_path, lhd_atomic_file_strerror(rc, errno));
+    if (!rc) rc = cli_stage_file(od, "simulate", "metrics.json", write_metrics, &r);
     if (rc) {
-      cli_error("simulate: cannot write %s: %s", failed_path, lhd_atomic_file_strerror(rc, errno));
       lhd_output_dir_abort(od);
       run_free(&r);
       return LHD_EXIT_FAILURE;

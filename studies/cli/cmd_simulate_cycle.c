@@ -112,7 +112,8 @@ static void phases_row(FILE *out, const char *name, size_t index, const char *lo
   fputc('\n', out);
 }
 
-static int write_phases(const cycle_run *r, FILE *out) {
+static int write_phases(FILE *out, const void *ctx) {
+  const cycle_run *r = ctx;
   const lhd_vehicle *veh = &r->study.vehicle;
   fputs("phase,index,load_case,start_s,duration_s,speed_m_per_s,distance_m,obstacles", out);
   static const char *const groups[] = {"aw_%s_m_per_s2", "vdv_%s_m_per_s1_75",
@@ -153,7 +154,8 @@ static void json_part(lhd_json *j, const lhd_cycle_part *p) {
   lhd_json_member_integer(j, "rhs_evals", p->rhs_evals);
 }
 
-static int write_metrics(const cycle_run *r, FILE *out) {
+static int write_metrics(FILE *out, const void *ctx) {
+  const cycle_run *r = ctx;
   const lhd_vehicle *veh = &r->study.vehicle;
   const lhd_cycle_run_result *res = &r->res;
   lhd_json j;
@@ -265,18 +267,6 @@ static void cycle_run_free(cycle_run *r) {
   lhd_study_free(&r->study);
 }
 
-/* Stage one output file written by `write` (after the time series). */
-static int stage(lhd_output_dir *od, const char *dir, const char *name, char *shown,
-                 size_t size, int (*write)(const cycle_run *, FILE *), const cycle_run *r) {
-  char staged[4096];
-  lhd_atomic_file *f = NULL;
-  cli_join_path(shown, size, dir, name);
-  int rc = lhd_output_dir_path(od, name, staged, sizeof staged);
-  if (!rc) rc = lhd_atomic_file_open(staged, &f);
-  if (!rc) rc = lhd_atomic_file_finish(f, write(r, lhd_atomic_file_stream(f)));
-  return rc;
-}
-
 int cli_simulate_cycle(const cycle_cli_options *o) {
   cycle_run r;
   memset(&r, 0, sizeof r);
@@ -309,7 +299,7 @@ int cli_simulate_cycle(const cycle_cli_options *o) {
   r.res.has_bucket = lhd_cycle_run_has_bucket(r.cycle);
   lhd_output_dir *od = NULL;
   lhd_atomic_file *ts = NULL;
-  char ts_path[4096] = "", shown[4096] = "";
+  char ts_path[4096] = "";
   if (o->out_dir) {
     if ((rc = lhd_output_dir_begin(o->out_dir, &od)) != LHD_OK) {
       cli_error("simulate: cannot create directory %s: %s", o->out_dir,
@@ -318,11 +308,7 @@ int cli_simulate_cycle(const cycle_cli_options *o) {
       return LHD_EXIT_FAILURE;
     }
     cli_join_path(ts_path, sizeof ts_path, o->out_dir, "timeseries.csv");
-    char staged[4096];
-    rc = lhd_output_dir_path(od, "timeseries.csv", staged, sizeof staged);
-    if (!rc) rc = lhd_atomic_file_open(staged, &ts);
-    if (rc) {
-      cli_error("simulate: cannot write %s: %s", ts_path, lhd_atomic_file_strerror(rc, errno));
+    if (cli_stage_stream(od, "simulate", "timeseries.csv", &ts)) {
       lhd_output_dir_abort(od);
       cycle_run_free(&r);
       return LHD_EXIT_FAILURE;
@@ -351,14 +337,11 @@ int cli_simulate_cycle(const cycle_cli_options *o) {
   }
   if (o->out_dir) {
     r.csv = NULL;
-    snprintf(shown, sizeof shown, "%s", ts_path);
-    rc = lhd_atomic_file_commit(ts);
-    if (!rc)
-      rc = stage(od, o->out_dir, "phases.csv", shown, sizeof shown, write_phases, &r);
-    if (!rc)
-      rc = stage(od, o->out_dir, "metrics.json", shown, sizeof shown, write_metrics, &r);
+    if ((rc = lhd_atomic_file_commit(ts)))
+      cli_error("simulate: cannot write %s: %s", ts_path, lhd_atomic_file_strerror(rc, errno));
+    if (!rc) rc = cli_stage_file(od, "simulate", "phases.csv", write_phases, &r);
+    if (!rc) rc = cli_stage_file(od, "simulate", "metrics.json", write_metrics, &r);
     if (rc) {
-      cli_error("simulate: cannot write %s: %s", shown, lhd_atomic_file_strerror(rc, errno));
       lhd_output_dir_abort(od);
       cycle_run_free(&r);
       return LHD_EXIT_FAILURE;
