@@ -109,8 +109,16 @@ const char *lhd_constraint_unit(const lhd_constraint *c) {
   case LHD_CONSTRAINT_DAMPING_RATIO: return "1";
   case LHD_CONSTRAINT_END_STOP_IMPACTS: return "per_day";
   case LHD_CONSTRAINT_VDV8: return "m_per_s1_75";
+  case LHD_CONSTRAINT_MTVV:
+  case LHD_CONSTRAINT_DZD: return "m_per_s2";
+  case LHD_CONSTRAINT_SD: return "mpa";
   default: return "m";
   }
+}
+
+int lhd_constraint_estimated(const lhd_constraint *c) {
+  return c && c->kind != LHD_CONSTRAINT_MTVV && c->kind != LHD_CONSTRAINT_DZD &&
+         c->kind != LHD_CONSTRAINT_SD;
 }
 
 void lhd_design_problem_init(lhd_design_problem *p, const lhd_vehicle *vehicle,
@@ -916,7 +924,8 @@ static int model_constraint_derivatives(const lhd_design_problem *p, load_cases 
     for (size_t j = 0; j < p->n_constraints && !status; j++) {
       const lhd_constraint *c = &p->constraints[j];
       if (c->kind == LHD_CONSTRAINT_TRAVEL || c->kind == LHD_CONSTRAINT_TYRE_LIFT_OFF ||
-          c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS || c->kind == LHD_CONSTRAINT_VDV8)
+          c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS || c->kind == LHD_CONSTRAINT_VDV8 ||
+          !lhd_constraint_estimated(c))
         continue;
       const lhd_model *m = NULL, *m_lo = NULL, *m_hi = NULL;
       const lhd_modes *modes = NULL;
@@ -1046,6 +1055,12 @@ static int evaluate_vehicle(const lhd_design_problem *p, const lhd_vehicle *vp,
       out->g_scale[j] = c->limit;
       break;
     }
+    case LHD_CONSTRAINT_MTVV:
+    case LHD_CONSTRAINT_DZD:
+    case LHD_CONSTRAINT_SD: /* no estimate: the time domain alone judges them */
+      out->g[j] = 0.0;
+      out->g_scale[j] = c->limit;
+      break;
     case LHD_CONSTRAINT_DAMPING_RATIO:
       status = model_constraint(&lc, p->ensemble, c, &out->g[j], diag);
       /* the band's width, or the one bound given */

@@ -31,6 +31,11 @@
  *  - vdv8 (m/s^1.75): the daily VDV's Gaussian estimate (highest axis) - limit, the
  *    frequency-domain estimate of the time-domain VDV(8) (with the operator population, the
  *    worst operator's);
+ *  - mtvv (m/s^2), dzd (m/s^2), sd (MPa): the simulated MTVV (largest 1 s running r.m.s. with
+ *    the seated-health factors), ISO 2631-5 daily dose Dzd and daily compressive stress Sd -
+ *    limit. They have no frequency-domain estimate (lhd_constraint_estimated is 0): the
+ *    evaluation gives g = 0 and g_scale = limit, the search leaves them out and only the time
+ *    domain (lhd_shock_eval.h) judges them.
  * Each is the worst case over the scenarios (or load cases) of the ensemble (end_stop_impacts:
  * their sum).
  *
@@ -101,7 +106,7 @@ int lhd_metric_value(const lhd_vehicle *v, const lhd_ensemble_result *r, const l
 enum lhd_constraint_kind {
   LHD_CONSTRAINT_TRAVEL, LHD_CONSTRAINT_TYRE_LIFT_OFF, LHD_CONSTRAINT_STATIC_DEFLECTION,
   LHD_CONSTRAINT_FREQUENCY_BAND, LHD_CONSTRAINT_DAMPING_RATIO, LHD_CONSTRAINT_END_STOP_IMPACTS,
-  LHD_CONSTRAINT_VDV8
+  LHD_CONSTRAINT_VDV8, LHD_CONSTRAINT_MTVV, LHD_CONSTRAINT_DZD, LHD_CONSTRAINT_SD
 };
 
 typedef struct {
@@ -111,7 +116,7 @@ typedef struct {
   int direction;                 /* enum lhd_dof, default z */
   double sigma;                  /* travel / tyre, default 3 */
   double limit;                  /* travel / static deflection, m (0: use fraction_of_stroke);
-                                    vdv8: m/s^1.75 */
+                                    vdv8: m/s^1.75; mtvv, dzd: m/s^2; sd: MPa */
   double fraction_of_stroke;     /* travel: limit = fraction x the connection's stroke */
   int load_case;                 /* static deflection: load case index, -1 = every one used */
   double lower_hz, upper_hz;     /* frequency band to stay out of */
@@ -122,6 +127,10 @@ typedef struct {
                                     simulation's default end-stops) */
   char column[LHD_COLUMN_MAX];   /* "seat_travel_m" */
 } lhd_constraint;
+
+/* 1 when the frequency-domain evaluation estimates constraint c (every kind but mtvv, dzd and
+ * sd, which only a time-domain run measures), else 0. */
+int lhd_constraint_estimated(const lhd_constraint *c);
 
 typedef struct {
   const lhd_vehicle *vehicle;    /* baseline machine (not modified) */

@@ -99,12 +99,20 @@ int lhd_shock_evaluate(const lhd_study *study, const lhd_time_domain *td,
 int lhd_shock_objective(const lhd_metric *m, const lhd_shock_metrics *s, double *value);
 
 /* 1 for a constraint the time domain judges (end_stop_impacts: the impact count; vdv8: the
- * simulated VDV(8)); its frequency-domain value is only the search's estimate. */
+ * simulated VDV(8); mtvv, dzd, sd: the simulated MTVV, Dzd and Sd); the frequency-domain value
+ * of the first two is only the search's estimate, the last three have none
+ * (lhd_constraint_estimated). */
 int lhd_shock_judges(const lhd_constraint *constraint);
 
+/* The time-domain value of the problem's constraint j (lhd_shock_judges) in design s, in the
+ * constraint's unit: the impacts a day of its end-stops, or the day's VDV(8), MTVV, Dzd or Sd.
+ * Errors: LHD_EINVAL (NULL, j out of range, a constraint the time domain does not judge). */
+int lhd_shock_constraint_value(const lhd_design_problem *problem, size_t j,
+                               const lhd_shock_metrics *s, double *value);
+
 /* The largest violation of the problem's time-domain constraints (lhd_shock_judges), each
- * normalized as in the search: (impacts - allowed) / max(allowed, 1), (VDV(8) - limit) / limit
- * (<= 0: all hold; -inf without such constraints). */
+ * normalized as in the search: (impacts - allowed) / max(allowed, 1), (value - limit) / limit
+ * for the others (<= 0: all hold; -inf without such constraints). */
 double lhd_shock_violation(const lhd_design_problem *problem, const lhd_shock_metrics *s);
 
 /* Free the section's simulation spec and zero it; NULL is a no-op. */

@@ -149,10 +149,11 @@ static int parse_constraint(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const 
                                      "limit", "fraction_of_stroke", "load_case", "lower_hz",
                                      "upper_hz", "lower", "upper", "compression", "extension",
                                      "source", NULL};
-  enum { N_TYPES = 7 };
+  enum { N_TYPES = 10 };
   static const char *const types[N_TYPES] = {"travel",         "tyre_lift_off",
                                              "static_deflection", "frequency_band",
-                                             "damping_ratio", "end_stop_impacts", "vdv8"};
+                                             "damping_ratio", "end_stop_impacts", "vdv8",
+                                             "mtvv",           "dzd", "sd"};
   const lhd_vehicle *veh = &st->vehicle;
   lhd_yaml_cursor v;
   char type[32];
@@ -170,7 +171,7 @@ static int parse_constraint(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const 
   if (k == N_TYPES)
     return lhd_yaml_error(r, &v, "unknown constraint type '%s' (travel, tyre_lift_off, "
                              "static_deflection, frequency_band, damping_ratio, "
-                             "end_stop_impacts, vdv8)", type);
+                             "end_stop_impacts, vdv8, mtvv, dzd, sd)", type);
   con->kind = (enum lhd_constraint_kind)k;
   /* each type takes only its own keys: one that does not apply is an error, not ignored */
   static const char *const type_keys[N_TYPES][9] = {
@@ -182,6 +183,9 @@ static int parse_constraint(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const 
       {"name", "type", "connection", "direction", "lower", "upper", "source", NULL},
       {"name", "type", "connection", "direction", "limit", "compression", "extension", "source",
        NULL},
+      {"name", "type", "limit", "source", NULL},
+      {"name", "type", "limit", "source", NULL},
+      {"name", "type", "limit", "source", NULL},
       {"name", "type", "limit", "source", NULL}};
   status = lhd_yaml_expect_mapping(r, c, type_keys[k]);
   if (!status) status = parse_axis(r, c, "direction", &con->direction);
@@ -252,6 +256,9 @@ static int parse_constraint(lhd_yaml_reader *r, const lhd_yaml_cursor *c, const 
     if (!status) status = opt_positive(r, c, "extension", &con->extension_m);
     break;
   case LHD_CONSTRAINT_VDV8:
+  case LHD_CONSTRAINT_MTVV:
+  case LHD_CONSTRAINT_DZD:
+  case LHD_CONSTRAINT_SD:
     status = lhd_yaml_child(r, c, "limit", true, &v);
     if (!status) status = lhd_yaml_positive(r, &v, &con->limit);
     break;
@@ -298,6 +305,26 @@ static int parse_constraints(lhd_yaml_reader *r, const lhd_yaml_cursor *root, co
   }
   p->n_constraints = n;
   return status;
+}
+
+/* mtvv, dzd and sd constraints have no frequency-domain estimate: only a time_domain section
+ * (`present`) can judge them; without one, an error at the first one's type. */
+static int require_time_domain(lhd_yaml_reader *r, const lhd_yaml_cursor *root,
+                               const lhd_design_problem *p, bool present, const char *why) {
+  for (size_t j = 0; j < p->n_constraints && !present; j++) {
+    if (lhd_constraint_estimated(&p->constraints[j])) continue;
+    /* the constraint's type, found again in the file for its line and column */
+    lhd_yaml_cursor list, item, type;
+    char name[32] = "";
+    int status = lhd_yaml_child(r, root, "constraints", true, &list);
+    if (!status) status = lhd_yaml_item(r, &list, j, &item);
+    if (!status) status = lhd_yaml_child(r, &item, "type", true, &type);
+    if (!status) status = lhd_yaml_string(r, &type, name, sizeof name);
+    if (status) return status;
+    return lhd_yaml_error(r, &type, "a %s constraint has no frequency-domain estimate: %s",
+                          name, why);
+  }
+  return LHD_OK;
 }
 
 static int parse_optimizer(lhd_yaml_reader *r, const lhd_yaml_cursor *c, lhd_optimization *o) {
@@ -544,6 +571,9 @@ int lhd_optimization_file_load(const char *path, const lhd_study *st, lhd_optimi
   if (!status && v.node) status = parse_optimizer(&r, &v, &o);
   if (!status) status = lhd_yaml_child(&r, &root, "time_domain", false, &v);
   if (!status && v.node) status = parse_time_domain(&r, &v, st, &o);
+  if (!status)
+    status = require_time_domain(&r, &root, &o.problem, o.time_domain.present,
+                                 "give the study a time_domain section, which judges it");
   if (!status) status = resolve_end_stops(&r, &root, path, st, &o, diag);
   lhd_yaml_reader_close(&r);
   if (status) {
@@ -576,6 +606,9 @@ int lhd_doe_file_load(const char *path, const lhd_study *st, lhd_doe *out, lhd_d
     status = lhd_yaml_error(&r, &doe, "give doe.variables (or a design section)");
   if (!status) status = parse_variables(&r, &v, &st->vehicle, &d.problem);
   if (!status) status = parse_constraints(&r, &root, st, &d.problem);
+  if (!status)
+    status = require_time_domain(&r, &root, &d.problem, false,
+                                 "a design of experiments cannot evaluate it");
   if (!status) status = lhd_yaml_child(&r, &doe, "method", false, &v);
   if (!status && v.node) {
     char name[16];
@@ -647,6 +680,9 @@ int lhd_sensitivity_file_load(const char *path, const lhd_study *st, lhd_sensiti
     status = lhd_yaml_error(&r, &sec, "give sensitivity.variables (or a design section)");
   if (!status) status = parse_variables(&r, &v, &st->vehicle, &d.problem);
   if (!status) status = parse_constraints(&r, &root, st, &d.problem);
+  if (!status)
+    status = require_time_domain(&r, &root, &d.problem, false,
+                                 "a sensitivity study cannot evaluate it");
   if (!status) status = lhd_yaml_opt_string(&r, &sec, "output", d.output, sizeof d.output);
   if (!status) {
     const lhd_metric_info *info = lhd_metric_lookup(d.output);

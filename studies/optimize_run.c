@@ -19,6 +19,9 @@ typedef struct {
   const lhd_run_control *control;
   double started_s;
   double best_feasible;              /* lowest primary objective of a feasible evaluation */
+  size_t searched[LHD_OPT_MAX_CONSTRAINTS]; /* the problem's constraints the search sees (those
+                                        with a frequency-domain estimate), in order */
+  size_t n_searched;
 } run_context;
 
 static double now_s(void) {
@@ -27,16 +30,18 @@ static double now_s(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* Frequency-domain feasibility: the constraints without an estimate (lhd_constraint_estimated)
+ * are the time domain's to judge. */
 static int eval_feasible(const lhd_design_problem *p, const lhd_design_eval *e, double tol) {
   if (e->status) return 0;
   for (size_t j = 0; j < p->n_constraints; j++)
-    if (e->g[j] > tol * e->g_scale[j]) return 0;
+    if (lhd_constraint_estimated(&p->constraints[j]) && e->g[j] > tol * e->g_scale[j]) return 0;
   return 1;
 }
 
-/* The optimizer's view: objectives relative to the baseline, constraints normalized by their
- * scale; every evaluation goes to the history in physical units. With df (and dg), also the
- * gradients with respect to u (lhd_design_gradient), normalized the same way (g_scale taken
+/* The optimizer's view: objectives relative to the baseline, the constraints with an estimate
+ * (rc->searched) normalized by their scale; every evaluation goes to the history in physical
+ * units. With df (and dg), also the gradients with respect to u (lhd_design_gradient), normalized the same way (g_scale taken
  * as constant: it is, but for a tyre constraint's static load under a mass variable). With c,
  * also the objectives' parts (lhd_design_components), relative to the baseline like their
  * objective, and with dc their gradients. */
@@ -57,8 +62,9 @@ static int evaluate_with(run_context *rc, const double *u, double f[2], double *
   memset(row, 0, sizeof *row);
   lhd_design_from_scaled(p, u, row->x);
   lhd_diag why;
+  double dg_all[LHD_OPT_MAX_CONSTRAINTS * LHD_OPT_MAX_VARIABLES]; /* every constraint's */
   int status = df ? lhd_design_gradient_components(p, row->x, rc->settings->fd_step,
-                                                   &row->eval, df, dg, dc, &why)
+                                                   &row->eval, df, dg_all, dc, &why)
                   : lhd_design_evaluate(p, row->x, &row->eval, NULL, &why);
   if (status) {
     const char *text = lhd_diag_text(&why, status);
@@ -68,12 +74,14 @@ static int evaluate_with(run_context *rc, const double *u, double f[2], double *
     return status;
   }
   for (int k = 0; k < 2; k++) f[k] = row->eval.f[k] / rc->f_base[k];
-  for (size_t j = 0; j < p->n_constraints; j++) g[j] = row->eval.g[j] / row->eval.g_scale[j];
   size_t n = p->n_vars;
-  for (size_t i = 0; df && i < n; i++) {
-    for (size_t k = 0; k < 2; k++) df[k * n + i] /= rc->f_base[k];
-    for (size_t j = 0; j < p->n_constraints; j++) dg[j * n + i] /= row->eval.g_scale[j];
+  for (size_t s = 0; s < rc->n_searched; s++) {
+    size_t j = rc->searched[s];
+    g[s] = row->eval.g[j] / row->eval.g_scale[j];
+    for (size_t i = 0; df && i < n; i++) dg[s * n + i] = dg_all[j * n + i] / row->eval.g_scale[j];
   }
+  for (size_t i = 0; df && i < n; i++)
+    for (size_t k = 0; k < 2; k++) df[k * n + i] /= rc->f_base[k];
   for (size_t k = 0, r = 0; c && k < 2; k++) {
     size_t count = lhd_design_components(p, &row->eval, (int)k, c + r);
     for (size_t end = r + count; r < end; r++) {
@@ -105,8 +113,8 @@ static void record(void *user, size_t run, const double *u, const double f[2], c
   const lhd_design_problem *p = rc->problem;
   if (rc->n_rows) rc->rows[rc->n_rows - 1].run = run;
   int feasible = !status;
-  for (size_t j = 0; feasible && j < p->n_constraints; j++)
-    feasible = g[j] <= rc->settings->feasibility_tol;
+  for (size_t s = 0; feasible && s < rc->n_searched; s++)
+    feasible = g[s] <= rc->settings->feasibility_tol;
   /* any feasible point seen so far (a sweep point's f1 bound is not checked here) */
   if (feasible) rc->best_feasible = fmin(rc->best_feasible, f[0] * rc->f_base[0]);
   if (!rc->control->progress) return;
@@ -336,6 +344,8 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
                     .runs = p->n_objectives == 1 ? 1 : opt->pareto_points + 2,
                     .control = &options->control, .started_s = now_s(),
                     .best_feasible = INFINITY};
+  for (size_t j = 0; j < p->n_constraints; j++)
+    if (lhd_constraint_estimated(&p->constraints[j])) rc.searched[rc.n_searched++] = j;
   for (size_t i = 0; i < p->n_vars; i++) lhd_design_baseline(p, i, &out->baseline.x[i]);
   lhd_diag why;
   int status = lhd_design_evaluate(p, NULL, &out->baseline.eval, &out->baseline_scenarios, &why);
@@ -354,7 +364,7 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
     }
   }
 
-  lhd_opt_problem search = {.n = p->n_vars, .n_constraints = p->n_constraints,
+  lhd_opt_problem search = {.n = p->n_vars, .n_constraints = rc.n_searched,
                             .eval = evaluate, .gradient = evaluate_gradient,
                             .components = evaluate_components, .ctx = &rc};
   for (int k = 0; k < 2; k++) search.n_components[k] = lhd_design_components(p, NULL, k, NULL);

@@ -235,18 +235,32 @@ int lhd_shock_objective(const lhd_metric *m, const lhd_shock_metrics *s, double 
 }
 
 int lhd_shock_judges(const lhd_constraint *c) {
-  return c && (c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS || c->kind == LHD_CONSTRAINT_VDV8);
+  return c && (c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS || c->kind == LHD_CONSTRAINT_VDV8 ||
+               !lhd_constraint_estimated(c));
+}
+
+int lhd_shock_constraint_value(const lhd_design_problem *p, size_t j, const lhd_shock_metrics *s,
+                               double *value) {
+  if (!p || !s || !value || j >= p->n_constraints) return LHD_EINVAL;
+  switch (p->constraints[j].kind) {
+  case LHD_CONSTRAINT_END_STOP_IMPACTS: *value = s->constraint_per_day[j]; return LHD_OK;
+  case LHD_CONSTRAINT_VDV8: *value = s->vdv8_m_s175; return LHD_OK;
+  case LHD_CONSTRAINT_MTVV: *value = s->mtvv_m_s2; return LHD_OK;
+  case LHD_CONSTRAINT_DZD: *value = s->dzd_m_s2; return LHD_OK;
+  case LHD_CONSTRAINT_SD: *value = s->sd_mpa; return LHD_OK;
+  default: return LHD_EINVAL;
+  }
 }
 
 double lhd_shock_violation(const lhd_design_problem *p, const lhd_shock_metrics *s) {
-  double worst = -INFINITY;
+  double worst = -INFINITY, value;
   for (size_t j = 0; j < p->n_constraints; j++) {
     const lhd_constraint *c = &p->constraints[j];
+    if (lhd_shock_constraint_value(p, j, s, &value)) continue;
     if (c->kind == LHD_CONSTRAINT_END_STOP_IMPACTS)
-      worst = fmax(worst, (s->constraint_per_day[j] - c->impacts_per_day) /
-                              fmax(c->impacts_per_day, 1.0));
-    if (c->kind == LHD_CONSTRAINT_VDV8)
-      worst = fmax(worst, (s->vdv8_m_s175 - c->limit) / c->limit);
+      worst = fmax(worst, (value - c->impacts_per_day) / fmax(c->impacts_per_day, 1.0));
+    else
+      worst = fmax(worst, (value - c->limit) / c->limit);
   }
   return worst;
 }

@@ -290,6 +290,58 @@ static void test_objective_errors(void **state) {
 #undef OBJ
 }
 
+/* mtvv, dzd and sd: read with their limit, judged only in the time domain (no estimate, the
+ * polish on by default), an input error without a time_domain section or in a doe. */
+static void test_time_domain_constraints(void **state) {
+  (void)state;
+  char t[4096];
+  static const char head[] = "design: [{param: seat.kz, lower: 4000, upper: 80000}]\n"
+                             "objectives: [a8]\n"
+                             "constraints:\n";
+  snprintf(t, sizeof t,
+           "%s"
+           "  - {name: shock, type: mtvv, limit: 1.2}\n"
+           "  - {name: dose, type: dzd, limit: 8.5, source: \"assumption\"}\n"
+           "  - {name: spine, type: sd, limit: 0.5}\n"
+           "time_domain: {duration: 5}\n",
+           head);
+  parsed p = load_ok(OPTIMIZATION, t);
+  const lhd_design_problem *d = &p.optimization.problem;
+  assert_int_equal(d->n_constraints, 3);
+  const enum lhd_constraint_kind kinds[3] = {LHD_CONSTRAINT_MTVV, LHD_CONSTRAINT_DZD,
+                                             LHD_CONSTRAINT_SD};
+  const double limits[3] = {1.2, 8.5, 0.5};
+  const char *const columns[3] = {"shock_m_per_s2", "dose_m_per_s2", "spine_mpa"};
+  for (int j = 0; j < 3; j++) {
+    assert_int_equal(d->constraints[j].kind, kinds[j]);
+    assert_true(d->constraints[j].limit == limits[j]);
+    assert_string_equal(d->constraints[j].column, columns[j]);
+    assert_false(lhd_constraint_estimated(&d->constraints[j]));
+  }
+  assert_int_equal(p.optimization.time_domain.polish_max_evaluations, 30);
+  lhd_optimization_free(&p.optimization);
+  /* without the section: at the type of the first one */
+  snprintf(t, sizeof t, "%s  - {name: stroke, type: travel, connection: seat, limit: 0.05}\n"
+           "  - {name: dose, type: dzd, limit: 8.5}\n", head);
+  expect_error(OPTIMIZATION, t, 5, "dzd",
+               "a dzd constraint has no frequency-domain estimate: give the study a time_domain "
+               "section, which judges it (key constraints[1].type)");
+  snprintf(t, sizeof t, "%s  - {name: dose, type: sd, limit: 0}\ntime_domain: {}\n", head);
+  expect_error(OPTIMIZATION, t, 4, "0}", "must be positive, found 0 (key constraints[0].limit)");
+  snprintf(t, sizeof t, "%s  - {name: dose, type: mtvv}\ntime_domain: {}\n", head);
+  expect_error(OPTIMIZATION, t, 4, "name", "missing key 'limit' (key constraints[0])");
+  snprintf(t, sizeof t, "%s  - {name: dose, type: mtvv, limit: 1, connection: seat}\n"
+           "time_domain: {}\n", head);
+  expect_error(OPTIMIZATION, t, 4, "connection",
+               "unknown key 'connection' (expected one of: name, type, limit, source) (key "
+               "constraints[0])");
+  snprintf(t, sizeof t, "doe:\n  variables: [{param: seat.kz, lower: 1000, upper: 2000}]\n"
+           "constraints: [{name: dose, type: mtvv, limit: 1}]\n");
+  expect_error(DOE, t, 3, "mtvv",
+               "a mtvv constraint has no frequency-domain estimate: a design of experiments "
+               "cannot evaluate it (key constraints[0].type)");
+}
+
 static void test_constraint_errors(void **state) {
   (void)state;
   char t[4096];
@@ -299,7 +351,8 @@ static void test_constraint_errors(void **state) {
    t)
   expect_error(OPTIMIZATION, CON("{name: c, type: comfort}"), 4, "comfort",
                "unknown constraint type 'comfort' (travel, tyre_lift_off, static_deflection, "
-               "frequency_band, damping_ratio, end_stop_impacts, vdv8) (key constraints[0].type)");
+               "frequency_band, damping_ratio, end_stop_impacts, vdv8, mtvv, dzd, sd) (key "
+               "constraints[0].type)");
   expect_error(OPTIMIZATION, CON("{type: travel, limit: 1}"), 4, "type",
                "missing key 'name' (key constraints[0])");
   /* a key of another type is refused, not ignored */
@@ -438,7 +491,8 @@ static void test_doe(void **state) {
                         "constraints: [{name: c, type: wobble}]\n");
   expect_error(DOE, t, 3, "wobble",
                "unknown constraint type 'wobble' (travel, tyre_lift_off, static_deflection, "
-               "frequency_band, damping_ratio, end_stop_impacts, vdv8) (key constraints[0].type)");
+               "frequency_band, damping_ratio, end_stop_impacts, vdv8, mtvv, dzd, sd) (key "
+               "constraints[0].type)");
   /* a Sobol design of 17 variables */
   static const char *const fields[] = {"kx", "ky", "kz", "krx", "kry", "krz",
                                        "cx", "cy", "cz", "crx", "cry", "crz"};
@@ -882,6 +936,7 @@ int main(void) {
       cmocka_unit_test(test_design_errors),         cmocka_unit_test(test_missing_sections),
       cmocka_unit_test(test_objective_errors),      cmocka_unit_test(test_constraint_errors),
       cmocka_unit_test(test_optimizer_errors),      cmocka_unit_test(test_doe),
+      cmocka_unit_test(test_time_domain_constraints),
       cmocka_unit_test(test_sensitivity),           cmocka_unit_test(test_sensitivity_errors),
       cmocka_unit_test(test_retrofit),              cmocka_unit_test(test_retrofit_errors),
       cmocka_unit_test(test_retrofit_curve),        cmocka_unit_test(test_retrofit_curve_errors),

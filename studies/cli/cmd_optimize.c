@@ -53,11 +53,14 @@ typedef struct {
   const lhd_optimize_run_result *run;
 } results;
 
-/* The columns of a design: variables, objectives, constraints (with margins on request). */
+/* The columns of a design: variables, objectives, constraints (with margins on request). A
+ * constraint without a frequency-domain estimate (mtvv, dzd, sd) has none here: its value is the
+ * time domain's td_<name>. */
 static void design_columns(lhd_table *t, const lhd_design_problem *p, int margins) {
   for (size_t i = 0; i < p->n_vars; i++) lhd_table_column(t, p->vars[i].column, NULL);
   for (size_t k = 0; k < p->n_objectives; k++) lhd_table_column(t, p->objectives[k].column, NULL);
   for (size_t j = 0; j < p->n_constraints; j++) {
+    if (!lhd_constraint_estimated(&p->constraints[j])) continue;
     lhd_table_column(t, p->constraints[j].column, NULL);
     if (!margins) continue;
     char margin[LHD_COLUMN_MAX + 16];
@@ -72,6 +75,7 @@ static void design_cells(lhd_table *t, const lhd_design_problem *p, const double
   for (size_t i = 0; i < p->n_vars; i++) lhd_table_number(t, x[i]);
   for (size_t k = 0; k < p->n_objectives; k++) lhd_table_number(t, ok ? e->f[k] : NAN);
   for (size_t j = 0; j < p->n_constraints; j++) {
+    if (!lhd_constraint_estimated(&p->constraints[j])) continue;
     lhd_table_number(t, ok ? e->g[j] : NAN);
     if (margins) lhd_table_number(t, ok ? -e->g[j] : NAN);
   }
@@ -106,7 +110,9 @@ static void axes_cells(lhd_table *t, const lhd_design_problem *p, const lhd_desi
 }
 
 /* The time-domain columns of pareto.csv and polished.csv (only with a time_domain section):
- * the day's metrics, each end_stop_impacts constraint's count, td_feasible and td_status. A
+ * the day's metrics, each end_stop_impacts constraint's count, then each mtvv, dzd and sd
+ * constraint's value (td_<name>, which has no frequency-domain column), td_feasible and
+ * td_status. A
  * design that was not simulated (verify: best) has empty cells and status not_simulated; one
  * whose run failed has empty cells and the error's name. */
 static void td_columns(lhd_table *t, const lhd_design_problem *p) {
@@ -120,6 +126,12 @@ static void td_columns(lhd_table *t, const lhd_design_problem *p) {
       char name[LHD_COLUMN_MAX + 8];
       snprintf(name, sizeof name, "td_%s", p->constraints[j].name);
       lhd_table_column(t, name, "per_day");
+    }
+  for (size_t j = 0; j < p->n_constraints; j++)
+    if (!lhd_constraint_estimated(&p->constraints[j])) {
+      char name[LHD_COLUMN_MAX + 8];
+      snprintf(name, sizeof name, "td_%s", p->constraints[j].name);
+      lhd_table_column(t, name, lhd_constraint_unit(&p->constraints[j]));
     }
   lhd_table_column(t, "td_feasible", NULL);
   lhd_table_column(t, "td_status", NULL);
@@ -136,6 +148,12 @@ static void td_cells(lhd_table *t, const lhd_design_problem *p, const lhd_shock_
   for (size_t j = 0; j < p->n_constraints; j++)
     if (p->constraints[j].kind == LHD_CONSTRAINT_END_STOP_IMPACTS)
       ok ? lhd_table_number(t, m->constraint_per_day[j]) : lhd_table_missing(t);
+  for (size_t j = 0; j < p->n_constraints; j++) {
+    double value;
+    if (lhd_constraint_estimated(&p->constraints[j])) continue;
+    ok && !lhd_shock_constraint_value(p, j, m, &value) ? lhd_table_number(t, value)
+                                                       : lhd_table_missing(t);
+  }
   if (ok) lhd_table_integer(t, fd_feasible && lhd_shock_violation(p, m) <= tol);
   else lhd_table_missing(t);
   lhd_table_text(t, !simulated ? "not_simulated" : ok ? "ok" : lhd_strerror_name(m->status));
@@ -306,6 +324,7 @@ static void json_design(lhd_json *json, const lhd_design_problem *p,
   lhd_json_key(json, "constraints");
   lhd_json_object_begin(json);
   for (size_t j = 0; j < p->n_constraints; j++) {
+    if (!lhd_constraint_estimated(&p->constraints[j])) continue; /* the time domain's */
     lhd_json_key(json, p->constraints[j].column);
     lhd_json_number(json, e->status ? NAN : e->g[j]);
   }
@@ -548,12 +567,16 @@ static void print_time_domain(const results *res) {
     }
   const lhd_design_problem *problem = &res->opt->problem;
   size_t judged = 0;
+  char names[LHD_OPT_MAX_CONSTRAINTS * (LHD_NAME_MAX + 2)] = "";
   for (size_t c = 0; c < problem->n_constraints; c++)
-    judged += lhd_shock_judges(&problem->constraints[c]) != 0;
+    if (lhd_shock_judges(&problem->constraints[c])) {
+      size_t used = strlen(names);
+      snprintf(names + used, sizeof names - used, "%s%s", judged++ ? ", " : "",
+               problem->constraints[c].name);
+    }
   if (judged)
     printf("  front: %zu of %zu designs simulated without a failed run, %zu of them hold the "
-           "time-domain constraints (end-stop impacts, VDV(8))\n", verified, run->n_front,
-           feasible);
+           "time-domain constraints (%s)\n", verified, run->n_front, feasible, names);
   else
     printf("  front: %zu of %zu designs simulated without a failed run (no time-domain "
            "constraint in the study)\n", verified, run->n_front);
@@ -591,6 +614,7 @@ static void print_report(const results *res, const char *out_dir) {
     printf("%s\n", k == 0 ? "   (minimized)" : "   (Pareto axis)");
   }
   for (size_t j = 0; j < p->n_constraints; j++) {
+    if (!lhd_constraint_estimated(&p->constraints[j])) continue; /* the time domain's */
     printf("%-34s %14.6g", p->constraints[j].column, base->eval.g[j]);
     if (have) printf(" %14.6g", be->g[j]);
     printf("   (<= 0 required)\n");

@@ -1,7 +1,8 @@
 # End-to-end: lhdopt optimize with a time_domain section on the quarter car with a suspended
 # seat: the td_* columns of pareto.csv equal lhdopt simulate of each design (--set) for the same
 # scenarios and seeds, aggregated over them by hand; polished.csv; identical files with one and
-# two threads; a study without the section writes no td columns; input errors.
+# two threads; a study without the section writes no td columns; mtvv, dzd and sd constraints;
+# input errors.
 source "$(dirname "$0")/lib.bash" "$@"
 
 cat > "$WORK/study.yaml" <<Y
@@ -133,6 +134,38 @@ assert s["time_domain"]["baseline"]["status"] == "LHD_EINTEGRATOR"
 assert "CV_TOO_MUCH_WORK" in s["time_domain"]["baseline"]["reason"]
 assert "nan" not in open(sys.argv[1] + "/pareto.csv").read().lower()
 PY
+
+# MTVV, Dzd and Sd limits: no frequency-domain column (history.csv, pareto.csv), their
+# time-domain value td_<name> equals the day's td_mtvv / td_dzd / td_sd of the same row, and
+# td_feasible says whether every time-domain constraint holds with those values
+sed 's/^  - {name: seat_stops, type: end_stop_impacts, connection: seat, limit: 3000}$/&\n  - {name: shock, type: mtvv, limit: 1.5}\n  - {name: dose, type: dzd, limit: 12}\n  - {name: spine, type: sd, limit: 0.5}/' "$WORK/study.yaml" > "$WORK/dose.yaml"
+expect_status 0 -- "$LHDOPT" optimize "$WORK/dose.yaml" --out "$WORK/d"
+expect_grep "$WORK/out" "hold the time-domain constraints (seat_stops, shock, dose, spine)"
+python3 - "$WORK/d" <<'PY' && PASSES=$((PASSES + 1)) || { echo "FAIL: mtvv, dzd and sd constraints"; FAILS=$((FAILS + 1)); }
+import csv, json, sys
+d = sys.argv[1]
+for f in ("history.csv", "pareto.csv"):
+    head = next(csv.reader(open(d + "/" + f)))
+    assert "seat_stops_per_day" in head, head
+    assert not any(c.startswith(("shock", "dose", "spine")) for c in head), (f, head)
+limits = {"shock": 1.5, "dose": 12.0, "spine": 0.5}
+same = {"shock": "td_mtvv_m_per_s2", "dose": "td_dzd_m_per_s2", "spine": "td_sd_mpa"}
+units = {"shock": "m_per_s2", "dose": "m_per_s2", "spine": "mpa"}
+rows = list(csv.DictReader(open(d + "/pareto.csv"))) + list(csv.DictReader(open(d + "/polished.csv")))
+for r in rows:
+    assert r["td_status"] == "ok", r["td_status"]
+    for n in limits:
+        assert r["td_%s_%s" % (n, units[n])] == r[same[n]], (n, r)
+    holds = float(r["td_seat_stops_per_day"]) <= 3000 and all(
+        float(r[same[n]]) <= limits[n] for n in limits)
+    assert r["td_feasible"] == ("1" if holds and r["feasible"] == "1" else "0"), r
+s = json.load(open(d + "/summary.json"))
+assert list(s["best"]["constraints"]) == ["seat_stops_per_day"], s["best"]["constraints"]
+PY
+sed '/^time_domain:/,$d' "$WORK/dose.yaml" > "$WORK/bad.yaml"
+expect_status 1 -- "$LHDOPT" optimize "$WORK/bad.yaml" --out "$WORK/bad"
+expect_grep "$WORK/err" "bad.yaml:15:25: error: a mtvv constraint has no frequency-domain estimate: give the study a time_domain section, which judges it (key constraints[1].type)"
+expect_no_file "$WORK/bad"
 
 # input errors: file:line:col and key, nothing written
 sed 's/verify: pareto/verify: all/' "$WORK/study.yaml" > "$WORK/bad.yaml"
