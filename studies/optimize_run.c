@@ -41,10 +41,11 @@ static int eval_feasible(const lhd_design_problem *p, const lhd_design_eval *e, 
 
 /* The optimizer's view: objectives relative to the baseline, the constraints with an estimate
  * (rc->searched) normalized by their scale; every evaluation goes to the history in physical
- * units. With df (and dg), also the gradients with respect to u (lhd_design_gradient), normalized the same way (g_scale taken
- * as constant: it is, but for a tyre constraint's static load under a mass variable). With c,
- * also the objectives' parts (lhd_design_components), relative to the baseline like their
- * objective, and with dc their gradients. */
+ * units. With df (and dg), also the gradients with respect to u (lhd_design_gradient),
+ * normalized the same way (g_scale taken as constant: it is, but for a tyre constraint's
+ * static load under a mass variable). With c, also the objectives' parts
+ * (lhd_design_components), relative to the baseline like their objective, and with dc their
+ * gradients. */
 static int evaluate_with(run_context *rc, const double *u, double f[2], double *g, double *df,
                          double *dg, double *c, double *dc) {
   const lhd_design_problem *p = rc->problem;

@@ -112,9 +112,8 @@ static void axes_cells(lhd_table *t, const lhd_design_problem *p, const lhd_desi
 /* The time-domain columns of pareto.csv and polished.csv (only with a time_domain section):
  * the day's metrics, each end_stop_impacts constraint's count, then each mtvv, dzd and sd
  * constraint's value (td_<name>, which has no frequency-domain column), td_feasible and
- * td_status. A
- * design that was not simulated (verify: best) has empty cells and status not_simulated; one
- * whose run failed has empty cells and the error's name. */
+ * td_status. A design that was not simulated (verify: best) has empty cells and status
+ * not_simulated; one whose run failed has empty cells and the error's name. */
 static void td_columns(lhd_table *t, const lhd_design_problem *p) {
   static const lhd_table_column_spec cols[] = {
       {"td_a8", "m_per_s2"},    {"td_vdv8", "m_per_s1_75"}, {"td_mtvv", "m_per_s2"},
