@@ -80,11 +80,11 @@ typedef struct {
   int polished;                         /* a polish ran (start and result below) */
   lhd_optimize_design polish_start;     /* the best feasible front design, frequency domain */
   lhd_optimize_design polish_result;    /* the polished design (= the start when no neighbour
-                                           was better); feasible: in the frequency domain,
-                                           estimates of end_stop_impacts and vdv8 left out */
+                                           was better; feasible as the search judges it,
+                                           lhd_optimize_feasible) */
   lhd_shock_metrics polish_start_td, polish_result_td;
-  int polish_feasible;                  /* the polished design holds every constraint, the
-                                           end_stop_impacts and vdv8 ones simulated */
+  int polish_feasible;                  /* the polished design holds every constraint, those
+                                           the time domain judges simulated (td_feasible) */
   size_t polish_evaluations;            /* designs the polish simulated */
   size_t polish_moves;                  /* accepted moves */
   double polish_final_step;             /* the step when it stopped, fraction of the range */
@@ -113,6 +113,15 @@ typedef struct {
   lhd_optimize_time_domain td;          /* verification and polish (td.present 0 without a
                                            time_domain section) */
 } lhd_optimize_run_result;
+
+/* The feasibility the search judges (the `feasible` columns): every constraint with a
+ * frequency-domain estimate (lhd_constraint_estimated; the Rice and Gaussian-VDV estimates
+ * included) within tol of its scale; 0 for a failed evaluation. */
+int lhd_optimize_feasible(const lhd_design_problem *p, const lhd_design_eval *e, double tol);
+
+/* The frequency-domain part of td_feasible: the same without the estimates of the constraints
+ * the time domain judges (lhd_shock_judges), which the simulation decides instead. */
+int lhd_optimize_fd_feasible(const lhd_design_problem *p, const lhd_design_eval *e, double tol);
 
 /* Run the optimization `opt` of `study` (opt loaded for this study: its problem refers to the
  * study's vehicle and ensemble). options may be NULL (default threads, no progress, no stop,

@@ -30,9 +30,7 @@ static double now_s(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* Frequency-domain feasibility: the constraints without an estimate (lhd_constraint_estimated)
- * are the time domain's to judge. */
-static int eval_feasible(const lhd_design_problem *p, const lhd_design_eval *e, double tol) {
+int lhd_optimize_feasible(const lhd_design_problem *p, const lhd_design_eval *e, double tol) {
   if (e->status) return 0;
   for (size_t j = 0; j < p->n_constraints; j++)
     if (lhd_constraint_estimated(&p->constraints[j]) && e->g[j] > tol * e->g_scale[j]) return 0;
@@ -154,7 +152,7 @@ static int evaluate_front(const lhd_design_problem *p, double tol, const lhd_opt
                    lhd_diag_text(&why, status));
       return status;
     }
-    fp->design.feasible = eval_feasible(p, &fp->design.eval, tol);
+    fp->design.feasible = lhd_optimize_feasible(p, &fp->design.eval, tol);
   }
   return LHD_OK;
 }
@@ -179,6 +177,10 @@ typedef struct {
   double f;                      /* time-domain primary objective (inf when not evaluated) */
   double violation;              /* largest normalized violation, both domains */
 } candidate;
+
+int lhd_optimize_fd_feasible(const lhd_design_problem *p, const lhd_design_eval *e, double tol) {
+  return !e->status && fd_violation(p, e) <= tol;
+}
 
 static void rank(const lhd_design_problem *p, candidate *c) {
   c->f = INFINITY;
@@ -250,9 +252,11 @@ static int polish(const lhd_study *study, const lhd_optimization *opt,
       if (c->u[i] == cur->u[i]) continue; /* on the bound already */
       lhd_design_from_scaled(p, c->u, c->design.x);
       lhd_design_evaluate(p, c->design.x, &c->design.eval, NULL, NULL);
-      c->design.feasible = !c->design.eval.status && fd_violation(p, &c->design.eval) <= tol;
+      c->design.feasible = lhd_optimize_feasible(p, &c->design.eval, tol);
       /* a neighbour the frequency domain already rules out cannot beat a feasible design */
-      if (c->design.eval.status || (cur->violation <= tol && !c->design.feasible)) continue;
+      if (c->design.eval.status ||
+          (cur->violation <= tol && !lhd_optimize_fd_feasible(p, &c->design.eval, tol)))
+        continue;
       if (r->polish_evaluations + m >= td->polish_max_evaluations) break;
       xs[m++] = c->design.x;
     }
@@ -354,7 +358,7 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
     lhd_diag_set(diag, "the baseline design cannot be evaluated: %s", lhd_diag_text(&why, status));
     goto fail;
   }
-  out->baseline.feasible = eval_feasible(p, &out->baseline.eval, tol);
+  out->baseline.feasible = lhd_optimize_feasible(p, &out->baseline.eval, tol);
   for (int k = 0; k < 2; k++) {
     rc.f_base[k] = out->baseline.eval.f[k];
     if (!(rc.f_base[k] > 0)) {

@@ -26,8 +26,8 @@ static const char usage_text[] =
     "second objective by an epsilon-constraint sweep (docs/optimization.md).\n\n"
     "  --out DIR    output directory (default out/<study name>): pareto.csv, best.csv,\n"
     "               history.csv, summary.json, best-vehicle.yaml (the vehicle file with the\n"
-    "               best design applied), polished.csv (the time-domain polish, when the\n"
-    "               study's time_domain section has one)\n"
+    "               best design applied), polished.csv and polished-vehicle.yaml (the\n"
+    "               time-domain polish, when the study's time_domain section has one)\n"
     "  --threads N  OpenMP threads across scenarios (results do not depend on N)\n"
     "  --seed S     seed of the start points and of NLopt's random numbers (default: the\n"
     "               study's optimizer.seed)\n"
@@ -190,7 +190,8 @@ static int write_pareto(FILE *out, const void *ctx) {
     lhd_table_integer(&t, (long long)fp->point.evaluations);
     axes_cells(&t, p, &fp->design.eval);
     if (td->present)
-      td_cells(&t, p, &td->front[i], td->verified[i], fp->design.feasible,
+      td_cells(&t, p, &td->front[i], td->verified[i],
+               lhd_optimize_fd_feasible(p, &fp->design.eval, res->opt->settings.feasibility_tol),
                res->opt->settings.feasibility_tol);
   }
   return write_table(&t, out);
@@ -221,7 +222,7 @@ static int write_polished(FILE *out, const void *ctx) {
     design_cells(&t, p, d[k]->x, &d[k]->eval, 1);
     lhd_table_integer(&t, d[k]->feasible);
     axes_cells(&t, p, &d[k]->eval);
-    td_cells(&t, p, m[k], 1, d[k]->feasible, tol);
+    td_cells(&t, p, m[k], 1, lhd_optimize_fd_feasible(p, &d[k]->eval, tol), tol);
     lhd_table_integer(&t, k ? (long long)td->polish_evaluations : 0);
     lhd_table_integer(&t, k ? (long long)td->polish_moves : 0);
   }
@@ -448,11 +449,11 @@ static void json_time_domain(lhd_json *json, const results *res) {
   else lhd_json_null(json);
   lhd_json_key(json, "polished");
   if (td->polished) {
-    lhd_optimize_design d = td->polish_result;
-    d.feasible = td->polish_feasible;
     lhd_json_object_begin(json);
     lhd_json_key(json, "design");
-    json_design(json, p, &d);
+    json_design(json, p, &td->polish_result);
+    lhd_json_key(json, "td_feasible");
+    lhd_json_bool(json, td->polish_feasible);
     lhd_json_key(json, "time_domain");
     json_td_metrics(json, p, &td->polish_result_td, 1);
     lhd_json_key(json, "evaluations");
@@ -654,29 +655,41 @@ static void report_failures(const lhd_optimize_run_result *run) {
               "evaluation %zu: %s", failed, run->n_history, first + 1, run->history[first].reason);
 }
 
-/* best-vehicle.yaml: the vehicle file with the best design applied, so that modes, response and
- * simulate take it like any other; its source says what was set and by which run. */
-static int write_best_vehicle(FILE *out, const void *ctx) {
-  const results *res = ctx;
+/* A vehicle file with a design applied, so that modes, response and simulate take it like any
+ * other; its source says what was set and by which run (`which`: "best", "polished"). */
+static int write_design_vehicle(FILE *out, const results *res, const lhd_optimize_design *d,
+                                const char *which) {
   const lhd_design_problem *p = &res->opt->problem;
-  const lhd_optimize_design *best = &res->run->front[res->run->best].design;
   lhd_vehicle v;
-  int status = lhd_design_apply(p, best->x, &v);
+  int status = lhd_design_apply(p, d->x, &v);
   if (status) return status;
   char source[LHD_NAME_MAX + 64];
-  snprintf(source, sizeof source, "optimize: best design of study %s", res->study->name);
+  snprintf(source, sizeof source, "optimize: %s design of study %s", which, res->study->name);
   for (size_t i = 0; i < p->n_vars && !status; i++)
     if (!lhd_design_param_is_ensemble(p->vars[i].param))
       status = lhd_vehicle_param_set_source(&v, p->vars[i].param, source);
   char note[2048];
-  int used = snprintf(note, sizeof note, "lhdopt optimize, study %s, best design for %s:",
-                      res->study->name, p->objectives[0].column);
+  int used = snprintf(note, sizeof note, "lhdopt optimize, study %s, %s design for %s:",
+                      res->study->name, which, p->objectives[0].column);
   for (size_t i = 0; i < p->n_vars && used > 0 && (size_t)used < sizeof note; i++)
     used += snprintf(note + used, sizeof note - (size_t)used, "%s %s = %.6g", i ? "," : "",
-                     p->vars[i].param, best->x[i]);
+                     p->vars[i].param, d->x[i]);
   if (!status) status = lhd_vehicle_yaml_write(out, &v, note);
   lhd_vehicle_free(&v);
   return status;
+}
+
+/* best-vehicle.yaml: the best front design (frequency domain). */
+static int write_best_vehicle(FILE *out, const void *ctx) {
+  const results *res = ctx;
+  return write_design_vehicle(out, res, &res->run->front[res->run->best].design, "best");
+}
+
+/* polished-vehicle.yaml: the time-domain polish's result, which holds the constraints the
+ * simulation judges where the best front design may not. */
+static int write_polished_vehicle(FILE *out, const void *ctx) {
+  const results *res = ctx;
+  return write_design_vehicle(out, res, &res->run->td.polish_result, "polished");
 }
 
 int lhd_cmd_optimize(int argc, char **argv) {
@@ -738,7 +751,8 @@ int lhd_cmd_optimize(int argc, char **argv) {
       cli_stage_file(od, "optimize", "best.csv", write_best, &res) ||
       cli_stage_file(od, "optimize", "summary.json", write_summary, &res) ||
       (run.td.polished &&
-       cli_stage_file(od, "optimize", "polished.csv", write_polished, &res)) ||
+       (cli_stage_file(od, "optimize", "polished.csv", write_polished, &res) ||
+        cli_stage_file(od, "optimize", "polished-vehicle.yaml", write_polished_vehicle, &res))) ||
       (run.best < run.n_front &&
        cli_stage_file(od, "optimize", "best-vehicle.yaml", write_best_vehicle, &res))) {
     lhd_output_dir_abort(od);

@@ -79,7 +79,9 @@ for row in rows:
     for col, v in want.items():
         got = float(row[col])
         assert abs(got - v) <= 1e-9 * max(abs(v), 1e-12), (row["point"], col, got, v)
-    feasible = impacts <= 3000 and row["feasible"] == "1"
+    # the study's one constraint is judged by the time domain, so its Rice estimate (column
+    # feasible) does not enter td_feasible
+    feasible = impacts <= 3000
     assert row["td_feasible"] == ("1" if feasible else "0"), (row["td_feasible"], impacts)
 # the polished design is no worse in the time domain than its start, and holds the limit
 pol = list(csv.DictReader(open(work + "/o1/polished.csv")))
@@ -88,6 +90,13 @@ start, end = pol
 if end["td_feasible"] == "1" and start["td_feasible"] == "1":
     assert float(end["td_a8_m_per_s2"]) <= float(start["td_a8_m_per_s2"])
 assert end["td_feasible"] == "1" and float(end["td_seat_stops_per_day"]) <= 3000
+# polished-vehicle.yaml carries the polished design's values
+veh = open(work + "/o1/polished-vehicle.yaml").read()
+for col, key in (("seat_kz_N_per_m", "kz"), ("seat_cz_N_s_per_m", "cz")):
+    want = float(end[col])
+    got = [float(l.split("value:")[1].split(",")[0]) for l in veh.splitlines()
+           if l.strip().startswith(key + ":") and "polished design" in l]
+    assert len(got) == 1 and abs(got[0] - want) <= 1e-12 * want, (key, got, want)
 PY
 
 # identical files with two threads
@@ -158,7 +167,7 @@ for r in rows:
         assert r["td_%s_%s" % (n, units[n])] == r[same[n]], (n, r)
     holds = float(r["td_seat_stops_per_day"]) <= 3000 and all(
         float(r[same[n]]) <= limits[n] for n in limits)
-    assert r["td_feasible"] == ("1" if holds and r["feasible"] == "1" else "0"), r
+    assert r["td_feasible"] == ("1" if holds else "0"), r
 s = json.load(open(d + "/summary.json"))
 assert list(s["best"]["constraints"]) == ["seat_stops_per_day"], s["best"]["constraints"]
 PY
