@@ -21,7 +21,7 @@ constraints:
      source: "assumption: a 1 s running r.m.s. (seated-health factors) below 0.9 m/s^2"}
 optimizer: {algorithm: slsqp, starts: 3, seed: 1, max_evaluations: 200}
 simulation:
-  end_stops:   # the seat's rubber bump stops, +-40 mm from mid-stroke (half the 80 mm stroke)
+  end_stops:   # as shock-seat.yaml (its stops' provenance there)
     - {connection: seat, axis: z, stiffness: 1.2e5, damping: 1500, compression: 0.04, extension: 0.04}
 time_domain:
   duration: 30
