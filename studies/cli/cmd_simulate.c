@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "cli_report.h"
+#include "cli_timeseries.h"
 #include "cli_util.h"
 #include "cmd_simulate_cycle.h"
 #include "commands.h"
@@ -147,15 +148,8 @@ typedef struct {
 static int on_sample(const lhd_simulate_sample *smp, void *user) {
   run *r = user;
   if (!r->csv) return 0;
-  lhd_csv_number(r->csv, smp->t_s, 1);
-  for (int a = 0; a < 3; a++) lhd_csv_number(r->csv, smp->acc_m_s2[a], 0);
-  for (size_t e = 0; e < r->setup.config.n_end_stops; e++) {
-    lhd_csv_number(r->csv, smp->travel_m[e], 0);
-    lhd_csv_number(r->csv, smp->stop_force_N[e], 0);
-  }
-  for (size_t p = 0; p < r->setup.model.n_contacts; p++)
-    lhd_csv_number(r->csv, smp->tyre_load_N[p], 0);
-  if (r->setup.has_bucket) lhd_csv_number(r->csv, smp->bucket_force_N, 0);
+  cli_timeseries_row(r->csv, smp, r->setup.config.n_end_stops, r->setup.model.n_contacts,
+                     r->setup.has_bucket);
   fputc('\n', r->csv);
   return ferror(r->csv) ? 1 : 0;
 }
@@ -166,17 +160,9 @@ static void on_progress(void *user, const char *message) {
 }
 
 static void csv_header(const run *r, FILE *out) {
-  const lhd_vehicle *veh = &r->study.vehicle;
   const lhd_simulate_run_setup *su = &r->setup;
-  fputs("t_s,ax_m_per_s2,ay_m_per_s2,az_m_per_s2", out);
-  for (size_t e = 0; e < su->config.n_end_stops; e++) {
-    const lhd_simulate_end_stop *st = &su->config.end_stops[e];
-    const char *name = veh->connections[st->connection].name, *ax = lhd_dof_name(st->axis);
-    fprintf(out, ",%s_d%s_m,%s_d%s_stop_force_N", name, ax, name, ax);
-  }
-  for (size_t p = 0; p < su->model.n_contacts; p++)
-    fprintf(out, ",%s_load_N", veh->connections[su->model.contact_connection[p]].name);
-  if (su->has_bucket) fputs(",bucket_force_N", out);
+  cli_timeseries_header(out, &r->study.vehicle, su->config.end_stops, su->config.n_end_stops,
+                        &su->model, su->has_bucket);
   fputc('\n', out);
 }
 

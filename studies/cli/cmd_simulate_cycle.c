@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_timeseries.h"
 #include "commands.h"
 #include "lhd_atomic_file.h"
 #include "lhd_csv.h"
@@ -56,14 +57,7 @@ int cli_study_has_cycle(const char *path, const char *name) {
 static int on_sample(size_t phase, const lhd_simulate_sample *smp, void *user) {
   cycle_run *r = user;
   if (!r->csv) return 0;
-  lhd_csv_number(r->csv, smp->t_s, 1);
-  for (int a = 0; a < 3; a++) lhd_csv_number(r->csv, smp->acc_m_s2[a], 0);
-  for (size_t e = 0; e < r->spec.n_end_stops; e++) {
-    lhd_csv_number(r->csv, smp->travel_m[e], 0);
-    lhd_csv_number(r->csv, smp->stop_force_N[e], 0);
-  }
-  for (size_t p = 0; p < r->model.n_contacts; p++) lhd_csv_number(r->csv, smp->tyre_load_N[p], 0);
-  if (r->res.has_bucket) lhd_csv_number(r->csv, smp->bucket_force_N, 0);
+  cli_timeseries_row(r->csv, smp, r->spec.n_end_stops, r->model.n_contacts, r->res.has_bucket);
   fprintf(r->csv, ",%zu\n", phase + 1);
   return ferror(r->csv) ? 1 : 0;
 }
@@ -74,16 +68,8 @@ static void on_progress(void *user, const char *message) {
 }
 
 static void csv_header(const cycle_run *r, FILE *out) {
-  const lhd_vehicle *veh = &r->study.vehicle;
-  fputs("t_s,ax_m_per_s2,ay_m_per_s2,az_m_per_s2", out);
-  for (size_t e = 0; e < r->spec.n_end_stops; e++) {
-    const lhd_simulate_end_stop *st = &r->spec.end_stops[e];
-    const char *name = veh->connections[st->connection].name, *ax = lhd_dof_name(st->axis);
-    fprintf(out, ",%s_d%s_m,%s_d%s_stop_force_N", name, ax, name, ax);
-  }
-  for (size_t p = 0; p < r->model.n_contacts; p++)
-    fprintf(out, ",%s_load_N", veh->connections[r->model.contact_connection[p]].name);
-  if (r->res.has_bucket) fputs(",bucket_force_N", out);
+  cli_timeseries_header(out, &r->study.vehicle, r->spec.end_stops, r->spec.n_end_stops,
+                        &r->model, r->res.has_bucket);
   fputs(",phase\n", out);
 }
 
