@@ -1,7 +1,8 @@
 /* fuzz_study.c - libFuzzer harness of the study file loaders: lhd_study_file_load and, when the
- * study loads, every section loader of the same file (optimization, doe, sensitivity, retrofit:
- * studies/lhd_optimization_file.h; simulation: studies/lhd_simulation_file.h, with the bucket of
- * each load case). The input is written next to a link `vehicles` to the bundled vehicles, so
+ * study loads, every section loader of the same file (optimization with its time domain,
+ * doe, sensitivity, retrofit: studies/lhd_optimization_file.h; simulation:
+ * studies/lhd_simulation_file.h, with the bucket of each load case; cycles:
+ * studies/lhd_cycle_file.h). The input is written next to a link `vehicles` to the bundled vehicles, so
  * the bundled studies (the seeds, ./setup.sh fuzz) reach their sections. Any bytes must give a
  * result or a located error, without a crash, a leak, undefined behaviour or a hang. */
 #include <stddef.h>
@@ -10,6 +11,7 @@
 #include <string.h>
 
 #include "fuzz_input.h"
+#include "lhd_cycle_file.h"
 #include "lhd_optimization_file.h"
 #include "lhd_simulation_file.h"
 #include "lhd_study_file.h"
@@ -44,6 +46,7 @@ static void load_sections(const char *path, const lhd_study *study) {
   lhd_diag_clear(&diag);
   status = lhd_retrofit_file_load(path, study, retro, &diag);
   fuzz_check_diag("lhd_retrofit_file_load", path, status, diag.text);
+  lhd_optimization_free(opt); /* its time_domain section owns a simulation spec */
   free(opt);
   free(doe);
   free(sens);
@@ -64,6 +67,12 @@ static void load_sections(const char *path, const lhd_study *study) {
     }
   }
   lhd_simulation_file_free(&spec);
+
+  lhd_cycle_set cycles;
+  lhd_diag_clear(&diag);
+  status = lhd_cycle_file_load(path, study, &cycles, &diag);
+  fuzz_check_diag("lhd_cycle_file_load", path, status, diag.text);
+  lhd_cycle_set_free(&cycles);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
