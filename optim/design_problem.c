@@ -966,17 +966,15 @@ static int model_constraint_derivatives(const lhd_design_problem *p, load_cases 
  * ensemble `ens` (study-level parameters applied). The ensemble result goes to *r_out on
  * success when r_out is not NULL. With t (covariance path only), also their derivatives; a
  * derivative that cannot be had clears t->valid, the values stand. */
-static int evaluate_vehicle(const lhd_design_problem *p, const lhd_vehicle *vp,
-                            const lhd_ensemble *ens, lhd_design_eval *out,
-                            lhd_ensemble_result *r_out, vehicle_tangent *t, lhd_diag *diag) {
-  lhd_vehicle v = *vp; /* shallow: read only */
-  lhd_ensemble_result r;
-  const void *who[2] = {p, &v};
-  int status = t ? lhd_ensemble_evaluate_tangent(&v, ens, p->threads, t->param, t->n,
-                                                 output_needed, (void *)who, &r)
-                 : lhd_ensemble_evaluate(&v, ens, p->method, p->threads, &r);
-  if (status) return status;
-  if (t) t->valid = r.tangent_valid;
+/* The objectives and constraints of one vehicle from its ensemble result rp (evaluate_vehicle's
+ * part after the ensemble; lc its load cases, lc_status how their initialization went). */
+static int vehicle_values(const lhd_design_problem *p, const lhd_vehicle *vp,
+                          const lhd_ensemble *ens, const lhd_ensemble_result *rp,
+                          load_cases *lc, int lc_status, lhd_design_eval *out,
+                          vehicle_tangent *t, lhd_diag *diag) {
+  lhd_vehicle v = *vp;            /* shallow: read only */
+  lhd_ensemble_result r = *rp;    /* shallow: read only */
+  int status = LHD_OK;
   for (size_t s = 0; s < r.n_scenarios && !status; s++)
     if ((status = r.status[s]))
       lhd_diag_set(diag, "scenario %s: %s", p->ensemble->scenarios[s].name,
@@ -995,8 +993,6 @@ static int evaluate_vehicle(const lhd_design_problem *p, const lhd_vehicle *vp,
   for (size_t a = 0; a < 3 && !status; a++)
     for (size_t q = 0; t && t->valid && q < t->n; q++)
       t->da8[a][q] = a8_axis_derivative(&r, ens, a, q);
-  load_cases lc;
-  int lc_status = load_cases_init(&lc, &v);
   if (!status && lc_status) status = lc_status;
   for (size_t j = 0; j < p->n_constraints && !status; j++) {
     const lhd_constraint *c = &p->constraints[j];
@@ -1031,11 +1027,11 @@ static int evaluate_vehicle(const lhd_design_problem *p, const lhd_vehicle *vp,
       break;
     }
     case LHD_CONSTRAINT_STATIC_DEFLECTION:
-      status = model_constraint(&lc, p->ensemble, c, &out->g[j], diag);
+      status = model_constraint(lc, p->ensemble, c, &out->g[j], diag);
       out->g_scale[j] = c->limit;
       break;
     case LHD_CONSTRAINT_FREQUENCY_BAND:
-      status = model_constraint(&lc, p->ensemble, c, &out->g[j], diag);
+      status = model_constraint(lc, p->ensemble, c, &out->g[j], diag);
       out->g_scale[j] = c->upper_hz - c->lower_hz;
       break;
     case LHD_CONSTRAINT_END_STOP_IMPACTS: {
@@ -1062,7 +1058,7 @@ static int evaluate_vehicle(const lhd_design_problem *p, const lhd_vehicle *vp,
       out->g_scale[j] = c->limit;
       break;
     case LHD_CONSTRAINT_DAMPING_RATIO:
-      status = model_constraint(&lc, p->ensemble, c, &out->g[j], diag);
+      status = model_constraint(lc, p->ensemble, c, &out->g[j], diag);
       /* the band's width, or the one bound given */
       out->g_scale[j] = isfinite(c->lower) && isfinite(c->upper) ? c->upper - c->lower
                         : isfinite(c->upper)                      ? c->upper
@@ -1076,6 +1072,23 @@ static int evaluate_vehicle(const lhd_design_problem *p, const lhd_vehicle *vp,
       lhd_diag_set(diag, "constraint %s: %s", c->column, lhd_diag_text(&detail, status));
     }
   }
+  return status;
+}
+
+static int evaluate_vehicle(const lhd_design_problem *p, const lhd_vehicle *vp,
+                            const lhd_ensemble *ens, lhd_design_eval *out,
+                            lhd_ensemble_result *r_out, vehicle_tangent *t, lhd_diag *diag) {
+  lhd_vehicle v = *vp; /* shallow: read only */
+  lhd_ensemble_result r;
+  const void *who[2] = {p, &v};
+  int status = t ? lhd_ensemble_evaluate_tangent(&v, ens, p->threads, t->param, t->n,
+                                                 output_needed, (void *)who, &r)
+                 : lhd_ensemble_evaluate(&v, ens, p->method, p->threads, &r);
+  if (status) return status;
+  if (t) t->valid = r.tangent_valid;
+  load_cases lc;
+  int lc_status = load_cases_init(&lc, &v);
+  status = vehicle_values(p, &v, ens, &r, &lc, lc_status, out, t, diag);
   if (!status && t && t->valid && model_constraint_derivatives(p, &lc, t)) t->valid = 0;
   load_cases_free(&lc);
   if (r_out && !status) *r_out = r;
@@ -1360,6 +1373,138 @@ static int design_evaluate(const lhd_design_problem *p, const double *x, lhd_des
 int lhd_design_evaluate(const lhd_design_problem *p, const double *x, lhd_design_eval *out,
                         lhd_ensemble_result *ensemble_out, lhd_diag *diag) {
   return design_evaluate(p, x, out, ensemble_out, NULL, NULL, diag);
+}
+
+/* One vehicle (the design applied, one operator seated) on n road roughness levels: the
+ * ensemble from one solve per scenario (lhd_ensemble_evaluate_road_levels, Gd(n0) x scale[k]),
+ * the load cases' models and modes once for all levels; level k's values into e[k], status[k],
+ * diags[k] (may be NULL) and, when r_out is not NULL, its ensemble result (on success). */
+static void evaluate_vehicle_levels(const lhd_design_problem *p, const lhd_vehicle *v,
+                                    const lhd_ensemble *ens, const double *scale, size_t n,
+                                    lhd_design_eval *e, lhd_ensemble_result *r_out,
+                                    int *status, lhd_diag *diags) {
+  lhd_ensemble_result *r = calloc(n, sizeof *r);
+  int st = r ? lhd_ensemble_evaluate_road_levels(v, ens, p->method, p->threads, scale, n, r)
+             : LHD_ENOMEM;
+  if (st) {
+    for (size_t k = 0; k < n; k++) status[k] = st;
+    free(r);
+    return;
+  }
+  load_cases lc;
+  int lc_status = load_cases_init(&lc, v);
+  for (size_t k = 0; k < n; k++) {
+    status[k] = vehicle_values(p, v, ens, &r[k], &lc, lc_status, &e[k], NULL,
+                               diags ? &diags[k] : NULL);
+    if (r_out && !status[k]) r_out[k] = r[k];
+    else lhd_ensemble_result_free(&r[k]);
+  }
+  load_cases_free(&lc);
+  free(r);
+}
+
+int lhd_design_evaluate_road_levels(const lhd_design_problem *p, const double *x, size_t n,
+                                    lhd_design_eval *out, lhd_ensemble_result *ensembles_out,
+                                    lhd_diag *diags) {
+  if (ensembles_out) memset(ensembles_out, 0, n * sizeof *ensembles_out);
+  for (size_t k = 0; diags && k < n; k++) lhd_diag_clear(&diags[k]);
+  if (!p || !x || !out || !n) return LHD_EINVAL;
+  memset(out, 0, n * sizeof *out);
+  size_t nv = p->n_vars, ro = nv;
+  for (size_t i = 0; i < nv; i++)
+    if (!strcmp(p->vars[i].param, LHD_ROAD_CLASS_OFFSET)) {
+      if (ro < nv) return LHD_EINVAL; /* two offsets: no single scale per level */
+      ro = i;
+    }
+  if (ro == nv) return LHD_EINVAL;
+  for (size_t k = 1; k < n; k++)
+    for (size_t i = 0; i < nv; i++)
+      if (i != ro && memcmp(&x[k * nv + i], &x[i], sizeof *x)) return LHD_EINVAL;
+  /* the design at offset 0 (Gd(n0) x 4^0, exactly the study's roads), each level's 4^offset
+     applied by the ensemble as lhd_design_apply_ensemble applies it to a single design */
+  double x0[LHD_OPT_MAX_VARIABLES];
+  memcpy(x0, x, nv * sizeof *x0);
+  x0[ro] = 0.0;
+  double *scale = malloc(n * sizeof *scale);
+  int *status = malloc(n * sizeof *status), *st = malloc(n * sizeof *st);
+  lhd_design_eval *e = malloc(n * sizeof *e);
+  lhd_ensemble_result *r = ensembles_out ? calloc(n, sizeof *r) : NULL;
+  lhd_ensemble_result *governing = ensembles_out ? calloc(n, sizeof *governing) : NULL;
+  lhd_diag *why = calloc(n, sizeof *why), *level_why = calloc(n, sizeof *level_why);
+  if (!scale || !status || !st || !e || !why || !level_why ||
+      (ensembles_out && (!r || !governing))) {
+    free(scale), free(status), free(st), free(e), free(r), free(governing), free(why);
+    free(level_why);
+    return LHD_ENOMEM;
+  }
+  for (size_t k = 0; k < n; k++) {
+    scale[k] = pow(4.0, x[k * nv + ro]);
+    status[k] = LHD_OK;
+  }
+  lhd_vehicle v;
+  int s0 = evaluated_vehicle(p, x0, &v);
+  lhd_ensemble ens = *p->ensemble;
+  lhd_scenario *scaled = NULL;
+  if (s0) {
+    for (size_t k = 0; k < n; k++)
+      lhd_diag_set(&why[k], "cannot apply the design to the vehicle: %s", lhd_strerror(s0));
+  } else {
+    s0 = lhd_design_apply_ensemble(p, x0, &scaled);
+    if (scaled) ens.scenarios = scaled;
+  }
+  for (size_t k = 0; k < n; k++) status[k] = s0;
+  const lhd_operator_population *pop = &p->ensemble->operators;
+  if (!s0 && pop->n == 0) evaluate_vehicle_levels(p, &v, &ens, scale, n, out, ensembles_out,
+                                                  status, why);
+  int any_ok = !s0;
+  for (size_t j = 0; j < pop->n && any_ok; j++) {
+    lhd_vehicle seated;
+    double kg = pop->operators[j].mass_kg;
+    lhd_diag fit_why = {0};
+    int fit = lhd_operator_fit(&v, kg, p->air_suspension, &seated, &fit_why);
+    for (size_t k = 0; k < n; k++) {
+      memset(&e[k], 0, sizeof e[k]);
+      st[k] = fit;
+      level_why[k] = fit_why;
+    }
+    if (!fit) {
+      evaluate_vehicle_levels(p, &seated, &ens, scale, n, e, r, st, level_why);
+      lhd_vehicle_free(&seated);
+    }
+    any_ok = 0;
+    for (size_t k = 0; k < n; k++) {
+      if (status[k]) continue;
+      if (st[k]) {
+        status[k] = st[k];
+        lhd_diag_set(&why[k], "operator of %g kg: %s", kg, lhd_diag_text(&level_why[k], st[k]));
+        continue;
+      }
+      any_ok = 1;
+      combine_operator(p, j, &e[k], &out[k]);
+      if (!r) continue;
+      if (out[k].governing_operator == j) {
+        lhd_ensemble_result_free(&governing[k]);
+        governing[k] = r[k];
+      } else {
+        lhd_ensemble_result_free(&r[k]);
+      }
+    }
+  }
+  for (size_t k = 0; k < n; k++) {
+    out[k].status = status[k];
+    if (ensembles_out && pop->n) {
+      if (status[k]) lhd_ensemble_result_free(&governing[k]);
+      else ensembles_out[k] = governing[k];
+    }
+    if (ensembles_out && !status[k])
+      drop_rate_probes(&ensembles_out[k], p->vehicle->n_connections);
+    if (diags) diags[k] = why[k];
+  }
+  if (!s0) lhd_vehicle_free(&v);
+  free(scaled);
+  free(scale), free(status), free(st), free(e), free(r), free(governing), free(why);
+  free(level_why);
+  return LHD_OK;
 }
 
 /* Central difference in the scaled variable i (one-sided at a bound) of f, g and (dc not NULL)

@@ -176,6 +176,19 @@ typedef struct {
 int lhd_design_evaluate(const lhd_design_problem *problem, const double *x, lhd_design_eval *out,
                         lhd_ensemble_result *ensemble_out, lhd_diag *diag);
 
+/* n designs x[n x n_vars] that differ only in the road.class_offset variable (a roughness
+ * sweep) evaluated at once: out[k] (and ensembles_out[k], diags[k] when not NULL) as
+ * lhd_design_evaluate gives them for design k, from one ensemble solve per scenario and
+ * operator (lhd_ensemble_evaluate_road_levels, Gd(n0) x 4^offset) and the models and modes
+ * of the load cases once: the same values to rounding (not bit for bit; 1e-12 relative, tests/
+ * test_plan_road_levels.c), statuses and reasons alike. A design's values do not depend on the
+ * others evaluated with it. Returns LHD_OK when each design's status is in out[k].status;
+ * LHD_EINVAL (NULL, n 0, no single road.class_offset variable, designs differing elsewhere),
+ * LHD_ENOMEM. */
+int lhd_design_evaluate_road_levels(const lhd_design_problem *problem, const double *x, size_t n,
+                                    lhd_design_eval *out, lhd_ensemble_result *ensembles_out,
+                                    lhd_diag *diags);
+
 /* Design x evaluated (*out exactly as lhd_design_evaluate gives it) with the gradient of its
  * objectives and constraints with respect to the scaled variables u (lhd_design_to_scaled):
  * df[k * n_vars + i] = d f_k / d u_i, dg[j * n_vars + i] = d g_j / d u_i, in the units of f

@@ -110,12 +110,11 @@ int lhd_plan_oat(const lhd_design_problem *p, size_t points, double *x, lhd_diag
   return LHD_OK;
 }
 
-/* One design: its values (layout in the header), NAN on failure with diag set. */
-static int evaluate_design(const lhd_design_problem *p, const double *x, double *values,
-                           size_t n_values, lhd_diag *diag) {
-  lhd_design_eval e;
-  lhd_ensemble_result r;
-  int status = lhd_design_evaluate(p, x, &e, &r, diag);
+/* An evaluated design's values (layout in the header) from its evaluation e and ensemble r
+ * (freed here), NAN on failure with diag set. */
+static int design_values(const lhd_design_problem *p, int status, const lhd_design_eval *e,
+                         lhd_ensemble_result *r, double *values, size_t n_values,
+                         lhd_diag *diag) {
   if (status) {
     for (size_t q = 0; q < n_values; q++) values[q] = NAN;
     return status;
@@ -123,15 +122,24 @@ static int evaluate_design(const lhd_design_problem *p, const double *x, double 
   /* the ensemble-wide metrics: a valid exposure gives each of them */
   for (size_t k = 0; k < LHD_PLAN_METRICS && !status; k++) {
     lhd_metric m = {.kind = (enum lhd_metric_kind)k};
-    status = lhd_metric_value(p->vehicle, &r, &m, &values[k]);
+    status = lhd_metric_value(p->vehicle, r, &m, &values[k]);
   }
-  memcpy(values + LHD_PLAN_METRICS, e.g, p->n_constraints * sizeof *e.g);
-  lhd_ensemble_result_free(&r);
+  memcpy(values + LHD_PLAN_METRICS, e->g, p->n_constraints * sizeof *e->g);
+  lhd_ensemble_result_free(r);
   if (status) {
     lhd_diag_set(diag, "a metric of the design is not finite");
     for (size_t q = 0; q < n_values; q++) values[q] = NAN;
   }
   return status;
+}
+
+/* One design: its values (layout in the header), NAN on failure with diag set. */
+static int evaluate_design(const lhd_design_problem *p, const double *x, double *values,
+                           size_t n_values, lhd_diag *diag) {
+  lhd_design_eval e;
+  lhd_ensemble_result r;
+  int status = lhd_design_evaluate(p, x, &e, &r, diag);
+  return design_values(p, status, &e, &r, values, n_values, diag);
 }
 
 void lhd_plan_result_free(lhd_plan_result *r) {
@@ -203,6 +211,113 @@ static void design_done(void *user, size_t k, int status, const double *values) 
   }
 }
 
+/* The most designs one road-level evaluation takes: a longer roughness sweep is split into
+ * groups of this many, one task each, so that its tasks still spread over threads and ranks. */
+#define ROAD_GROUP_MAX 16
+
+/* A design of the plan and how it sorts: by its values other than the road.class_offset one
+ * (variable ro), bytes compared, then by index - so the grouping is a function of the plan. */
+typedef struct {
+  const double *plan;
+  size_t n_vars, ro, k;
+} group_key;
+
+/* Designs a and b ordered by their values but the offset, bytes compared. */
+static int group_values_compare(const group_key *a, const group_key *b) {
+  const double *u = a->plan + a->k * a->n_vars, *w = a->plan + b->k * a->n_vars;
+  for (size_t i = 0; i < a->n_vars; i++) {
+    int c = i == a->ro ? 0 : memcmp(&u[i], &w[i], sizeof *u);
+    if (c) return c;
+  }
+  return 0;
+}
+
+static int group_key_compare(const void *a, const void *b) {
+  const group_key *x = a, *y = b;
+  int c = group_values_compare(x, y);
+  return c ? c : (x->k > y->k) - (x->k < y->k);
+}
+
+/* The plan's road-level groups: designs identical but for the road.class_offset variable, at
+ * least 2 and at most ROAD_GROUP_MAX each, in member[start[g] .. start[g + 1]) (ascending
+ * design index). *n_groups 0 when the problem has no single
+ * road.class_offset variable. The whole plan is grouped, whatever the journal holds, so that a
+ * design is evaluated the same way in a resumed run. Errors: LHD_ENOMEM. */
+static int road_groups(const lhd_design_problem *p, const double *plan, size_t n,
+                       size_t *member, size_t *start, size_t *n_groups) {
+  size_t ro = p->n_vars, ng = 0, nm = 0;
+  for (size_t i = 0; i < p->n_vars; i++)
+    if (!strcmp(p->vars[i].param, LHD_ROAD_CLASS_OFFSET)) ro = ro == p->n_vars ? i : SIZE_MAX;
+  *n_groups = 0;
+  start[0] = 0;
+  if (ro >= p->n_vars || n < 2) return LHD_OK;
+  group_key *keys = malloc(n * sizeof *keys);
+  if (!keys) return LHD_ENOMEM;
+  for (size_t k = 0; k < n; k++) keys[k] = (group_key){plan, p->n_vars, ro, k};
+  qsort(keys, n, sizeof *keys, group_key_compare);
+  for (size_t a = 0, b; a < n; a = b) {
+    for (b = a + 1; b < n && !group_values_compare(&keys[a], &keys[b]); b++) {
+    }
+    /* a run of designs equal but for the offset, in near-equal chunks of 2 .. ROAD_GROUP_MAX */
+    size_t len = b - a, chunks = (len + ROAD_GROUP_MAX - 1) / ROAD_GROUP_MAX;
+    for (size_t c = 0; len >= 2 && c < chunks; c++) {
+      for (size_t q = a + c * len / chunks; q < a + (c + 1) * len / chunks; q++)
+        member[nm++] = keys[q].k;
+      start[++ng] = nm;
+    }
+  }
+  free(keys);
+  *n_groups = ng;
+  return LHD_OK;
+}
+
+/* The road-level groups as tasks of lhd_parallel_map: group g's record holds ROAD_GROUP_MAX
+ * statuses, then ROAD_GROUP_MAX rows of values, slot j for its j-th member (its members the
+ * journal holds are left out, slots unused). */
+typedef struct {
+  plan_tasks *c;
+  const size_t *member, *start;
+} group_tasks;
+
+static int group_task(void *user, size_t g, double *record, lhd_diag *why) {
+  const group_tasks *gt = user;
+  const plan_tasks *c = gt->c;
+  size_t nv = c->p->n_vars, nval = c->n_values, m = gt->start[g + 1] - gt->start[g], cnt = 0;
+  const size_t *mem = gt->member + gt->start[g];
+  double x[ROAD_GROUP_MAX * LHD_OPT_MAX_VARIABLES];
+  size_t slot[ROAD_GROUP_MAX];
+  for (size_t j = 0; j < ROAD_GROUP_MAX; j++) record[j] = 0.0;
+  for (size_t q = 0; q < ROAD_GROUP_MAX * nval; q++) record[ROAD_GROUP_MAX + q] = NAN;
+  for (size_t j = 0; j < m; j++)
+    if (c->todo[mem[j]] == EVALUATE) {
+      memcpy(x + cnt * nv, c->plan + mem[j] * nv, nv * sizeof *x);
+      slot[cnt++] = j;
+    }
+  lhd_design_eval *e = malloc(cnt * sizeof *e);
+  lhd_ensemble_result *r = malloc(cnt * sizeof *r);
+  lhd_diag *d = malloc(cnt * sizeof *d);
+  int status = e && r && d ? lhd_design_evaluate_road_levels(c->p, x, cnt, e, r, d) : LHD_ENOMEM;
+  for (size_t q = 0; q < cnt; q++) {
+    double *values = record + ROAD_GROUP_MAX + slot[q] * nval;
+    int st = status ? status : design_values(c->p, e[q].status, &e[q], &r[q], values, nval, &d[q]);
+    record[slot[q]] = (double)st;
+  }
+  free(e);
+  free(r);
+  free(d);
+  (void)why; /* a failed member's reason comes from its own evaluation (lhd_plan_evaluate) */
+  return LHD_OK;
+}
+
+/* Rank 0: journal the finished members of group g and report progress. */
+static void group_done(void *user, size_t g, int status, const double *record) {
+  const group_tasks *gt = user;
+  (void)status;
+  for (size_t j = 0; j < gt->start[g + 1] - gt->start[g]; j++)
+    design_done(gt->c, gt->member[gt->start[g] + j], (int)record[j],
+                record + ROAD_GROUP_MAX + j * gt->c->n_values);
+}
+
 int lhd_plan_evaluate(const lhd_design_problem *problem, const double *plan, size_t n,
                       const char *journal_path, uint64_t study_hash,
                       const lhd_run_control *control, lhd_plan_result *out, lhd_diag *diag) {
@@ -265,13 +380,58 @@ int lhd_plan_evaluate(const lhd_design_problem *problem, const double *plan, siz
   plan_tasks c = {.p = &p, .plan = plan, .todo = todo, .journaled = journaled, .hashes = hashes,
                   .journal = journal, .control = control, .n = n, .n_values = nval,
                   .resumed = r.resumed, .remaining = remaining, .t0 = now_s()};
+  /* the road-level groups first, one task each; then every other design on its own, with the
+     failed members of groups again, for their reasons (their status and values stand) */
+  size_t n_groups = 0, *member = malloc(cap * sizeof *member),
+         *start = malloc((cap + 1) * sizeof *start);
+  unsigned char *gskip = calloc(cap, 1);
+  int *gstatus = calloc(cap, sizeof *gstatus);
+  double *records = NULL;
+  if (lhd_parallel_any(!member || !start || !gskip || !gstatus ||
+                       road_groups(&p, plan, n, member, start, &n_groups) ||
+                       !(records = malloc((n_groups ? n_groups : 1) * ROAD_GROUP_MAX *
+                                          (1 + nval) * sizeof *records)))) {
+    status = LHD_ENOMEM;
+    goto groups_done;
+  }
+  for (size_t g = 0; g < n_groups; g++) {
+    gskip[g] = 1;
+    for (size_t j = start[g]; j < start[g + 1]; j++) gskip[g] &= todo[member[j]] != EVALUATE;
+  }
+  group_tasks gt = {.c = &c, .member = member, .start = start};
+  lhd_parallel_map_spec gspec = {.n = n_groups, .n_values = ROAD_GROUP_MAX * (1 + nval),
+                                 .skip = gskip, .threads = control ? control->threads : 0,
+                                 .task = group_task, .done = group_done, .user = &gt,
+                                 .stop = control ? control->stop : NULL};
+  status = n_groups ? lhd_parallel_map(&gspec, gstatus, records, NULL) : LHD_OK;
+  for (size_t g = 0; g < n_groups && !status; g++)
+    for (size_t j = 0; j < start[g + 1] - start[g] && !gskip[g]; j++) {
+      size_t k = member[start[g] + j];
+      const double *rec = records + g * ROAD_GROUP_MAX * (1 + nval);
+      if (todo[k] != EVALUATE) continue;
+      skip[k] = 1;
+      r.status[k] = (int)rec[j];
+      memcpy(r.values + k * nval, rec + ROAD_GROUP_MAX + j * nval, nval * sizeof *r.values);
+      if (r.status[k]) {
+        todo[k] = REASON_ONLY;
+        journaled[k] = r.status[k];
+        skip[k] = 0;
+      }
+    }
+groups_done:
+  free(member);
+  free(start);
+  free(gskip);
+  free(gstatus);
+  free(records);
+  if (status && status != LHD_EINTERRUPTED) goto done;
   /* results land by index and the journal is keyed by design, so the outputs do not depend
      on the rank or thread count or on the order in which designs finish */
   lhd_parallel_map_spec spec = {.n = n, .n_values = nval, .skip = skip,
                                 .threads = control ? control->threads : 0,
                                 .task = evaluate_task, .done = design_done, .user = &c,
                                 .stop = control ? control->stop : NULL};
-  status = lhd_parallel_map(&spec, r.status, r.values, r.reason);
+  if (!status) status = lhd_parallel_map(&spec, r.status, r.values, r.reason);
   r.seconds = now_s() - c.t0;
   if (lhd_parallel_agree(c.io_failed)) {
     lhd_diag_set(diag, "cannot write the journal %s", journal_path);

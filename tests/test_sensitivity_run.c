@@ -85,7 +85,9 @@ static void check_oat(const sens_study *q, int constraint) {
       for (size_t m = 0; m < 3; m++)
         if (m != i) assert_close_abs(x[m], base[m], 1e-11 * fmax(base[m], 1));
       double f = r.oat_f[i * 5 + j];
-      assert_true(f == direct_output(p, x, constraint));
+      /* the road sweep is one road-level evaluation: equal to rounding, the others bit for bit */
+      if (i == 2) assert_close(f, direct_output(p, x, constraint), 1e-12);
+      else assert_true(f == direct_output(p, x, constraint));
       lo = fmin(lo, f);
       hi = fmax(hi, f);
     }
