@@ -238,56 +238,65 @@ static int group_key_compare(const void *a, const void *b) {
   return c ? c : (x->k > y->k) - (x->k < y->k);
 }
 
-/* The plan's road-level groups: designs identical but for the road.class_offset variable, at
- * least 2 and at most ROAD_GROUP_MAX each, in member[start[g] .. start[g + 1]) (ascending
- * design index). *n_groups 0 when the problem has no single
- * road.class_offset variable. The whole plan is grouped, whatever the journal holds, so that a
- * design is evaluated the same way in a resumed run. Errors: LHD_ENOMEM. */
-static int road_groups(const lhd_design_problem *p, const double *plan, size_t n,
-                       size_t *member, size_t *start, size_t *n_groups) {
-  size_t ro = p->n_vars, ng = 0, nm = 0;
+/* The plan's tasks: its road-level groups - designs identical but for the road.class_offset
+ * variable, 2 to ROAD_GROUP_MAX each, evaluated together - and every other design on its own,
+ * unit u being member[start[u] .. start[u + 1]) (ascending design index); *width the largest
+ * unit's size. Without a single road.class_offset variable every design is its own unit. The
+ * whole plan is grouped, whatever the journal holds, so that a design is evaluated the same
+ * way in a resumed run. Errors: LHD_ENOMEM. */
+static int plan_units(const lhd_design_problem *p, const double *plan, size_t n, size_t *member,
+                      size_t *start, size_t *n_units, size_t *width) {
+  size_t ro = p->n_vars, nu = 0, nm = 0;
   for (size_t i = 0; i < p->n_vars; i++)
     if (!strcmp(p->vars[i].param, LHD_ROAD_CLASS_OFFSET)) ro = ro == p->n_vars ? i : SIZE_MAX;
-  *n_groups = 0;
-  start[0] = 0;
-  if (ro >= p->n_vars || n < 2) return LHD_OK;
-  group_key *keys = malloc(n * sizeof *keys);
+  group_key *keys = malloc((n ? n : 1) * sizeof *keys);
   if (!keys) return LHD_ENOMEM;
   for (size_t k = 0; k < n; k++) keys[k] = (group_key){plan, p->n_vars, ro, k};
-  qsort(keys, n, sizeof *keys, group_key_compare);
+  if (ro < p->n_vars) qsort(keys, n, sizeof *keys, group_key_compare);
+  start[0] = 0;
+  *width = 1;
   for (size_t a = 0, b; a < n; a = b) {
-    for (b = a + 1; b < n && !group_values_compare(&keys[a], &keys[b]); b++) {
+    for (b = a + 1; ro < p->n_vars && b < n && !group_values_compare(&keys[a], &keys[b]); b++) {
     }
     /* a run of designs equal but for the offset, in near-equal chunks of 2 .. ROAD_GROUP_MAX */
     size_t len = b - a, chunks = (len + ROAD_GROUP_MAX - 1) / ROAD_GROUP_MAX;
-    for (size_t c = 0; len >= 2 && c < chunks; c++) {
+    for (size_t c = 0; c < chunks; c++) {
       for (size_t q = a + c * len / chunks; q < a + (c + 1) * len / chunks; q++)
         member[nm++] = keys[q].k;
-      start[++ng] = nm;
+      start[++nu] = nm;
+      if (start[nu] - start[nu - 1] > *width) *width = start[nu] - start[nu - 1];
     }
   }
   free(keys);
-  *n_groups = ng;
+  *n_units = nu;
   return LHD_OK;
 }
 
-/* The road-level groups as tasks of lhd_parallel_map: group g's record holds ROAD_GROUP_MAX
- * statuses, then ROAD_GROUP_MAX rows of values, slot j for its j-th member (its members the
- * journal holds are left out, slots unused). */
+/* The plan's units (plan_units) as tasks of lhd_parallel_map: unit u's record holds `width`
+ * statuses, then `width` rows of values, slot j for its j-th member (members the journal holds
+ * left out). A design on its own is evaluate_task's, its reason the task's; a road-level
+ * group's members are evaluated together and their reasons left to their own evaluation. */
 typedef struct {
   plan_tasks *c;
   const size_t *member, *start;
-} group_tasks;
+  size_t width;
+} unit_tasks;
 
-static int group_task(void *user, size_t g, double *record, lhd_diag *why) {
-  const group_tasks *gt = user;
-  const plan_tasks *c = gt->c;
-  size_t nv = c->p->n_vars, nval = c->n_values, m = gt->start[g + 1] - gt->start[g], cnt = 0;
-  const size_t *mem = gt->member + gt->start[g];
+static int unit_task(void *user, size_t u, double *record, lhd_diag *why) {
+  const unit_tasks *ut = user;
+  const plan_tasks *c = ut->c;
+  size_t nv = c->p->n_vars, nval = c->n_values, m = ut->start[u + 1] - ut->start[u], cnt = 0;
+  size_t w = ut->width;
+  const size_t *mem = ut->member + ut->start[u];
+  for (size_t j = 0; j < w; j++) record[j] = 0.0;
+  for (size_t q = 0; q < w * nval; q++) record[w + q] = NAN;
+  if (m == 1) {
+    int status = evaluate_task(ut->c, mem[0], record + w, why);
+    record[0] = (double)status;
+    return status;
+  }
   double x[ROAD_GROUP_MAX * LHD_OPT_MAX_VARIABLES];
   size_t slot[ROAD_GROUP_MAX];
-  for (size_t j = 0; j < ROAD_GROUP_MAX; j++) record[j] = 0.0;
-  for (size_t q = 0; q < ROAD_GROUP_MAX * nval; q++) record[ROAD_GROUP_MAX + q] = NAN;
   for (size_t j = 0; j < m; j++)
     if (c->todo[mem[j]] == EVALUATE) {
       memcpy(x + cnt * nv, c->plan + mem[j] * nv, nv * sizeof *x);
@@ -298,24 +307,23 @@ static int group_task(void *user, size_t g, double *record, lhd_diag *why) {
   lhd_diag *d = malloc(cnt * sizeof *d);
   int status = e && r && d ? lhd_design_evaluate_road_levels(c->p, x, cnt, e, r, d) : LHD_ENOMEM;
   for (size_t q = 0; q < cnt; q++) {
-    double *values = record + ROAD_GROUP_MAX + slot[q] * nval;
+    double *values = record + w + slot[q] * nval;
     int st = status ? status : design_values(c->p, e[q].status, &e[q], &r[q], values, nval, &d[q]);
     record[slot[q]] = (double)st;
   }
   free(e);
   free(r);
   free(d);
-  (void)why; /* a failed member's reason comes from its own evaluation (lhd_plan_evaluate) */
   return LHD_OK;
 }
 
-/* Rank 0: journal the finished members of group g and report progress. */
-static void group_done(void *user, size_t g, int status, const double *record) {
-  const group_tasks *gt = user;
-  (void)status;
-  for (size_t j = 0; j < gt->start[g + 1] - gt->start[g]; j++)
-    design_done(gt->c, gt->member[gt->start[g] + j], (int)record[j],
-                record + ROAD_GROUP_MAX + j * gt->c->n_values);
+/* Rank 0: journal the finished members of unit u and report progress. */
+static void unit_done(void *user, size_t u, int status, const double *record) {
+  const unit_tasks *ut = user;
+  (void)status; /* each member's is in the record */
+  for (size_t j = 0; j < ut->start[u + 1] - ut->start[u]; j++)
+    design_done(ut->c, ut->member[ut->start[u] + j], (int)record[j],
+                record + ut->width + j * ut->c->n_values);
 }
 
 int lhd_plan_evaluate(const lhd_design_problem *problem, const double *plan, size_t n,
@@ -380,58 +388,69 @@ int lhd_plan_evaluate(const lhd_design_problem *problem, const double *plan, siz
   plan_tasks c = {.p = &p, .plan = plan, .todo = todo, .journaled = journaled, .hashes = hashes,
                   .journal = journal, .control = control, .n = n, .n_values = nval,
                   .resumed = r.resumed, .remaining = remaining, .t0 = now_s()};
-  /* the road-level groups first, one task each; then every other design on its own, with the
-     failed members of groups again, for their reasons (their status and values stand) */
-  size_t n_groups = 0, *member = malloc(cap * sizeof *member),
-         *start = malloc((cap + 1) * sizeof *start);
-  unsigned char *gskip = calloc(cap, 1);
-  int *gstatus = calloc(cap, sizeof *gstatus);
-  double *records = NULL;
-  if (lhd_parallel_any(!member || !start || !gskip || !gstatus ||
-                       road_groups(&p, plan, n, member, start, &n_groups) ||
-                       !(records = malloc((n_groups ? n_groups : 1) * ROAD_GROUP_MAX *
-                                          (1 + nval) * sizeof *records)))) {
-    status = LHD_ENOMEM;
-    goto groups_done;
-  }
-  for (size_t g = 0; g < n_groups; g++) {
-    gskip[g] = 1;
-    for (size_t j = start[g]; j < start[g + 1]; j++) gskip[g] &= todo[member[j]] != EVALUATE;
-  }
-  group_tasks gt = {.c = &c, .member = member, .start = start};
-  lhd_parallel_map_spec gspec = {.n = n_groups, .n_values = ROAD_GROUP_MAX * (1 + nval),
-                                 .skip = gskip, .threads = control ? control->threads : 0,
-                                 .task = group_task, .done = group_done, .user = &gt,
-                                 .stop = control ? control->stop : NULL};
-  status = n_groups ? lhd_parallel_map(&gspec, gstatus, records, NULL) : LHD_OK;
-  for (size_t g = 0; g < n_groups && !status; g++)
-    for (size_t j = 0; j < start[g + 1] - start[g] && !gskip[g]; j++) {
-      size_t k = member[start[g] + j];
-      const double *rec = records + g * ROAD_GROUP_MAX * (1 + nval);
-      if (todo[k] != EVALUATE) continue;
-      skip[k] = 1;
-      r.status[k] = (int)rec[j];
-      memcpy(r.values + k * nval, rec + ROAD_GROUP_MAX + j * nval, nval * sizeof *r.values);
-      if (r.status[k]) {
-        todo[k] = REASON_ONLY;
-        journaled[k] = r.status[k];
-        skip[k] = 0;
-      }
-    }
-groups_done:
-  free(member);
-  free(start);
-  free(gskip);
-  free(gstatus);
-  free(records);
-  if (status && status != LHD_EINTERRUPTED) goto done;
   /* results land by index and the journal is keyed by design, so the outputs do not depend
      on the rank or thread count or on the order in which designs finish */
-  lhd_parallel_map_spec spec = {.n = n, .n_values = nval, .skip = skip,
-                                .threads = control ? control->threads : 0,
-                                .task = evaluate_task, .done = design_done, .user = &c,
+  size_t n_units = 0, width = 1, *member = malloc(cap * sizeof *member),
+         *start = malloc((cap + 1) * sizeof *start);
+  unsigned char *uskip = calloc(cap, 1);
+  int *ustatus = calloc(cap, sizeof *ustatus);
+  char **ureason = calloc(cap, sizeof *ureason);
+  double *records = NULL;
+  if (lhd_parallel_any(!member || !start || !uskip || !ustatus || !ureason ||
+                       plan_units(&p, plan, n, member, start, &n_units, &width) ||
+                       !(records = malloc(cap * width * (1 + nval) * sizeof *records)))) {
+    status = LHD_ENOMEM;
+    goto units_done;
+  }
+  for (size_t u = 0; u < n_units; u++) {
+    uskip[u] = 1; /* a group runs for the members to evaluate, a design for its reason too */
+    for (size_t j = start[u]; j < start[u + 1]; j++)
+      uskip[u] &= start[u + 1] - start[u] == 1 ? skip[member[j]] : todo[member[j]] != EVALUATE;
+  }
+  unit_tasks ut = {.c = &c, .member = member, .start = start, .width = width};
+  lhd_parallel_map_spec spec = {.n = n_units, .n_values = width * (1 + nval), .skip = uskip,
+                                .threads = control ? control->threads : 0, .task = unit_task,
+                                .done = unit_done, .user = &ut,
                                 .stop = control ? control->stop : NULL};
-  if (!status) status = lhd_parallel_map(&spec, r.status, r.values, r.reason);
+  status = lhd_parallel_map(&spec, ustatus, records, ureason);
+  /* the records to the designs; a group's failed members evaluated again on their own for
+     their reasons (their status and values stand), as a failed design from the journal is */
+  size_t again = 0;
+  for (size_t u = 0; u < n_units && !status; u++)
+    for (size_t j = 0; j < start[u + 1] - start[u]; j++) {
+      size_t k = member[start[u] + j], single = start[u + 1] - start[u] == 1;
+      const double *rec = records + u * width * (1 + nval);
+      if (todo[k] == FROM_JOURNAL) continue;
+      if (!single && todo[k] == REASON_ONLY) { /* the journal's failure, its reason below */
+        again++;
+        continue;
+      }
+      r.status[k] = (int)rec[j];
+      memcpy(r.values + k * nval, rec + width + j * nval, nval * sizeof *r.values);
+      if (single) {
+        r.reason[k] = ureason[u];
+        ureason[u] = NULL;
+      } else if (r.status[k]) {
+        todo[k] = REASON_ONLY;
+        journaled[k] = r.status[k];
+        again++;
+        continue;
+      }
+      skip[k] = 1;
+    }
+  lhd_parallel_map_spec reasons = {.n = n, .n_values = nval, .skip = skip,
+                                   .threads = control ? control->threads : 0,
+                                   .task = evaluate_task, .user = &c};
+  if (!status && again) status = lhd_parallel_map(&reasons, r.status, r.values, r.reason);
+units_done:
+  for (size_t u = 0; ureason && u < n_units; u++) free(ureason[u]);
+  free(ureason);
+  free(member);
+  free(start);
+  free(uskip);
+  free(ustatus);
+  free(records);
+  if (status == LHD_ENOMEM) goto done;
   r.seconds = now_s() - c.t0;
   if (lhd_parallel_agree(c.io_failed)) {
     lhd_diag_set(diag, "cannot write the journal %s", journal_path);
