@@ -9,6 +9,10 @@
  * designs finish, and a resumed run gives bit for bit what an uninterrupted one gives. In an MPI
  * job (lhd_parallel.h) the ranks share the designs; rank 0 alone opens and appends to the
  * journal and tells the others what it holds, and every rank receives every result.
+ * Designs identical but for a road.class_offset variable are evaluated together, as one task
+ * (lhd_design_evaluate_road_levels: one solve per scenario and operator for the group), their
+ * values equal to separate evaluations to rounding; which designs go together depends on the
+ * plan alone, and a design's values not on its group, so the above holds for them too.
  *
  * Also the two ways those plans are made from the problem's ranges: points of the unit cube of
  * the scaled ranges (lhd_sampling.h, lhd_sensitivity.h) mapped to physical values, and
