@@ -1437,10 +1437,7 @@ int lhd_design_evaluate_road_levels(const lhd_design_problem *p, const double *x
     free(level_why);
     return LHD_ENOMEM;
   }
-  for (size_t k = 0; k < n; k++) {
-    scale[k] = pow(4.0, x[k * nv + ro]);
-    status[k] = LHD_OK;
-  }
+  for (size_t k = 0; k < n; k++) scale[k] = pow(4.0, x[k * nv + ro]);
   lhd_vehicle v;
   int s0 = evaluated_vehicle(p, x0, &v);
   lhd_ensemble ens = *p->ensemble;

@@ -398,7 +398,8 @@ int lhd_plan_evaluate(const lhd_design_problem *problem, const double *plan, siz
   double *records = NULL;
   if (lhd_parallel_any(!member || !start || !uskip || !ustatus || !ureason ||
                        plan_units(&p, plan, n, member, start, &n_units, &width) ||
-                       !(records = malloc(cap * width * (1 + nval) * sizeof *records)))) {
+                       !(records = malloc((n_units ? n_units : 1) * width * (1 + nval) *
+                                          sizeof *records)))) {
     status = LHD_ENOMEM;
     goto units_done;
   }
@@ -418,7 +419,8 @@ int lhd_plan_evaluate(const lhd_design_problem *problem, const double *plan, siz
   size_t again = 0;
   for (size_t u = 0; u < n_units && !status; u++)
     for (size_t j = 0; j < start[u + 1] - start[u]; j++) {
-      size_t k = member[start[u] + j], single = start[u + 1] - start[u] == 1;
+      size_t k = member[start[u] + j];
+      int single = start[u + 1] - start[u] == 1;
       const double *rec = records + u * width * (1 + nval);
       if (todo[k] == FROM_JOURNAL) continue;
       if (!single && todo[k] == REASON_ONLY) { /* the journal's failure, its reason below */
