@@ -110,12 +110,11 @@ int lhd_plan_oat(const lhd_design_problem *p, size_t points, double *x, lhd_diag
   return LHD_OK;
 }
 
-/* One design: its values (layout in the header), NAN on failure with diag set. */
-static int evaluate_design(const lhd_design_problem *p, const double *x, double *values,
-                           size_t n_values, lhd_diag *diag) {
-  lhd_design_eval e;
-  lhd_ensemble_result r;
-  int status = lhd_design_evaluate(p, x, &e, &r, diag);
+/* An evaluated design's values (layout in the header) from its evaluation e and ensemble r
+ * (freed here), NAN on failure with diag set. */
+static int design_values(const lhd_design_problem *p, int status, const lhd_design_eval *e,
+                         lhd_ensemble_result *r, double *values, size_t n_values,
+                         lhd_diag *diag) {
   if (status) {
     for (size_t q = 0; q < n_values; q++) values[q] = NAN;
     return status;
@@ -123,15 +122,24 @@ static int evaluate_design(const lhd_design_problem *p, const double *x, double 
   /* the ensemble-wide metrics: a valid exposure gives each of them */
   for (size_t k = 0; k < LHD_PLAN_METRICS && !status; k++) {
     lhd_metric m = {.kind = (enum lhd_metric_kind)k};
-    status = lhd_metric_value(p->vehicle, &r, &m, &values[k]);
+    status = lhd_metric_value(p->vehicle, r, &m, &values[k]);
   }
-  memcpy(values + LHD_PLAN_METRICS, e.g, p->n_constraints * sizeof *e.g);
-  lhd_ensemble_result_free(&r);
+  memcpy(values + LHD_PLAN_METRICS, e->g, p->n_constraints * sizeof *e->g);
+  lhd_ensemble_result_free(r);
   if (status) {
     lhd_diag_set(diag, "a metric of the design is not finite");
     for (size_t q = 0; q < n_values; q++) values[q] = NAN;
   }
   return status;
+}
+
+/* One design: its values (layout in the header), NAN on failure with diag set. */
+static int evaluate_design(const lhd_design_problem *p, const double *x, double *values,
+                           size_t n_values, lhd_diag *diag) {
+  lhd_design_eval e;
+  lhd_ensemble_result r;
+  int status = lhd_design_evaluate(p, x, &e, &r, diag);
+  return design_values(p, status, &e, &r, values, n_values, diag);
 }
 
 void lhd_plan_result_free(lhd_plan_result *r) {
@@ -203,6 +211,121 @@ static void design_done(void *user, size_t k, int status, const double *values) 
   }
 }
 
+/* The most designs one road-level evaluation takes: a longer roughness sweep is split into
+ * groups of this many, one task each, so that its tasks still spread over threads and ranks. */
+#define ROAD_GROUP_MAX 16
+
+/* A design of the plan and how it sorts: by its values other than the road.class_offset one
+ * (variable ro), bytes compared, then by index - so the grouping is a function of the plan. */
+typedef struct {
+  const double *plan;
+  size_t n_vars, ro, k;
+} group_key;
+
+/* Designs a and b ordered by their values but the offset, bytes compared. */
+static int group_values_compare(const group_key *a, const group_key *b) {
+  const double *u = a->plan + a->k * a->n_vars, *w = a->plan + b->k * a->n_vars;
+  for (size_t i = 0; i < a->n_vars; i++) {
+    int c = i == a->ro ? 0 : memcmp(&u[i], &w[i], sizeof *u);
+    if (c) return c;
+  }
+  return 0;
+}
+
+static int group_key_compare(const void *a, const void *b) {
+  const group_key *x = a, *y = b;
+  int c = group_values_compare(x, y);
+  return c ? c : (x->k > y->k) - (x->k < y->k);
+}
+
+/* The plan's tasks: its road-level groups - designs identical but for the road.class_offset
+ * variable, 2 to ROAD_GROUP_MAX each, evaluated together - and every other design on its own,
+ * unit u being member[start[u] .. start[u + 1]) (ascending design index); *width the largest
+ * unit's size. Without a single road.class_offset variable every design is its own unit. The
+ * whole plan is grouped, whatever the journal holds, so that a design is evaluated the same
+ * way in a resumed run. Errors: LHD_ENOMEM. */
+static int plan_units(const lhd_design_problem *p, const double *plan, size_t n, size_t *member,
+                      size_t *start, size_t *n_units, size_t *width) {
+  size_t ro = p->n_vars, nu = 0, nm = 0;
+  for (size_t i = 0; i < p->n_vars; i++)
+    if (!strcmp(p->vars[i].param, LHD_ROAD_CLASS_OFFSET)) ro = ro == p->n_vars ? i : SIZE_MAX;
+  group_key *keys = malloc((n ? n : 1) * sizeof *keys);
+  if (!keys) return LHD_ENOMEM;
+  for (size_t k = 0; k < n; k++) keys[k] = (group_key){plan, p->n_vars, ro, k};
+  if (ro < p->n_vars) qsort(keys, n, sizeof *keys, group_key_compare);
+  start[0] = 0;
+  *width = 1;
+  for (size_t a = 0, b; a < n; a = b) {
+    for (b = a + 1; ro < p->n_vars && b < n && !group_values_compare(&keys[a], &keys[b]); b++) {
+    }
+    /* a run of designs equal but for the offset, in near-equal chunks of 2 .. ROAD_GROUP_MAX */
+    size_t len = b - a, chunks = (len + ROAD_GROUP_MAX - 1) / ROAD_GROUP_MAX;
+    for (size_t c = 0; c < chunks; c++) {
+      for (size_t q = a + c * len / chunks; q < a + (c + 1) * len / chunks; q++)
+        member[nm++] = keys[q].k;
+      start[++nu] = nm;
+      if (start[nu] - start[nu - 1] > *width) *width = start[nu] - start[nu - 1];
+    }
+  }
+  free(keys);
+  *n_units = nu;
+  return LHD_OK;
+}
+
+/* The plan's units (plan_units) as tasks of lhd_parallel_map: unit u's record holds `width`
+ * statuses, then `width` rows of values, slot j for its j-th member (members the journal holds
+ * left out). A design on its own is evaluate_task's, its reason the task's; a road-level
+ * group's members are evaluated together and their reasons left to their own evaluation. */
+typedef struct {
+  plan_tasks *c;
+  const size_t *member, *start;
+  size_t width;
+} unit_tasks;
+
+static int unit_task(void *user, size_t u, double *record, lhd_diag *why) {
+  const unit_tasks *ut = user;
+  const plan_tasks *c = ut->c;
+  size_t nv = c->p->n_vars, nval = c->n_values, m = ut->start[u + 1] - ut->start[u], cnt = 0;
+  size_t w = ut->width;
+  const size_t *mem = ut->member + ut->start[u];
+  for (size_t j = 0; j < w; j++) record[j] = 0.0;
+  for (size_t q = 0; q < w * nval; q++) record[w + q] = NAN;
+  if (m == 1) {
+    int status = evaluate_task(ut->c, mem[0], record + w, why);
+    record[0] = (double)status;
+    return status;
+  }
+  double x[ROAD_GROUP_MAX * LHD_OPT_MAX_VARIABLES];
+  size_t slot[ROAD_GROUP_MAX];
+  for (size_t j = 0; j < m; j++)
+    if (c->todo[mem[j]] == EVALUATE) {
+      memcpy(x + cnt * nv, c->plan + mem[j] * nv, nv * sizeof *x);
+      slot[cnt++] = j;
+    }
+  lhd_design_eval *e = malloc(cnt * sizeof *e);
+  lhd_ensemble_result *r = malloc(cnt * sizeof *r);
+  lhd_diag *d = malloc(cnt * sizeof *d);
+  int status = e && r && d ? lhd_design_evaluate_road_levels(c->p, x, cnt, e, r, d) : LHD_ENOMEM;
+  for (size_t q = 0; q < cnt; q++) {
+    double *values = record + w + slot[q] * nval;
+    int st = status ? status : design_values(c->p, e[q].status, &e[q], &r[q], values, nval, &d[q]);
+    record[slot[q]] = (double)st;
+  }
+  free(e);
+  free(r);
+  free(d);
+  return LHD_OK;
+}
+
+/* Rank 0: journal the finished members of unit u and report progress. */
+static void unit_done(void *user, size_t u, int status, const double *record) {
+  const unit_tasks *ut = user;
+  (void)status; /* each member's is in the record */
+  for (size_t j = 0; j < ut->start[u + 1] - ut->start[u]; j++)
+    design_done(ut->c, ut->member[ut->start[u] + j], (int)record[j],
+                record + ut->width + j * ut->c->n_values);
+}
+
 int lhd_plan_evaluate(const lhd_design_problem *problem, const double *plan, size_t n,
                       const char *journal_path, uint64_t study_hash,
                       const lhd_run_control *control, lhd_plan_result *out, lhd_diag *diag) {
@@ -267,11 +390,69 @@ int lhd_plan_evaluate(const lhd_design_problem *problem, const double *plan, siz
                   .resumed = r.resumed, .remaining = remaining, .t0 = now_s()};
   /* results land by index and the journal is keyed by design, so the outputs do not depend
      on the rank or thread count or on the order in which designs finish */
-  lhd_parallel_map_spec spec = {.n = n, .n_values = nval, .skip = skip,
-                                .threads = control ? control->threads : 0,
-                                .task = evaluate_task, .done = design_done, .user = &c,
+  size_t n_units = 0, width = 1, *member = malloc(cap * sizeof *member),
+         *start = malloc((cap + 1) * sizeof *start);
+  unsigned char *uskip = calloc(cap, 1);
+  int *ustatus = calloc(cap, sizeof *ustatus);
+  char **ureason = calloc(cap, sizeof *ureason);
+  double *records = NULL;
+  if (lhd_parallel_any(!member || !start || !uskip || !ustatus || !ureason ||
+                       plan_units(&p, plan, n, member, start, &n_units, &width) ||
+                       !(records = malloc((n_units ? n_units : 1) * width * (1 + nval) *
+                                          sizeof *records)))) {
+    status = LHD_ENOMEM;
+    goto units_done;
+  }
+  for (size_t u = 0; u < n_units; u++) {
+    uskip[u] = 1; /* a group runs for the members to evaluate, a design for its reason too */
+    for (size_t j = start[u]; j < start[u + 1]; j++)
+      uskip[u] &= start[u + 1] - start[u] == 1 ? skip[member[j]] : todo[member[j]] != EVALUATE;
+  }
+  unit_tasks ut = {.c = &c, .member = member, .start = start, .width = width};
+  lhd_parallel_map_spec spec = {.n = n_units, .n_values = width * (1 + nval), .skip = uskip,
+                                .threads = control ? control->threads : 0, .task = unit_task,
+                                .done = unit_done, .user = &ut,
                                 .stop = control ? control->stop : NULL};
-  status = lhd_parallel_map(&spec, r.status, r.values, r.reason);
+  status = lhd_parallel_map(&spec, ustatus, records, ureason);
+  /* the records to the designs; a group's failed members evaluated again on their own for
+     their reasons (their status and values stand), as a failed design from the journal is */
+  size_t again = 0;
+  for (size_t u = 0; u < n_units && !status; u++)
+    for (size_t j = 0; j < start[u + 1] - start[u]; j++) {
+      size_t k = member[start[u] + j];
+      int single = start[u + 1] - start[u] == 1;
+      const double *rec = records + u * width * (1 + nval);
+      if (todo[k] == FROM_JOURNAL) continue;
+      if (!single && todo[k] == REASON_ONLY) { /* the journal's failure, its reason below */
+        again++;
+        continue;
+      }
+      r.status[k] = (int)rec[j];
+      memcpy(r.values + k * nval, rec + width + j * nval, nval * sizeof *r.values);
+      if (single) {
+        r.reason[k] = ureason[u];
+        ureason[u] = NULL;
+      } else if (r.status[k]) {
+        todo[k] = REASON_ONLY;
+        journaled[k] = r.status[k];
+        again++;
+        continue;
+      }
+      skip[k] = 1;
+    }
+  lhd_parallel_map_spec reasons = {.n = n, .n_values = nval, .skip = skip,
+                                   .threads = control ? control->threads : 0,
+                                   .task = evaluate_task, .user = &c};
+  if (!status && again) status = lhd_parallel_map(&reasons, r.status, r.values, r.reason);
+units_done:
+  for (size_t u = 0; ureason && u < n_units; u++) free(ureason[u]);
+  free(ureason);
+  free(member);
+  free(start);
+  free(uskip);
+  free(ustatus);
+  free(records);
+  if (status == LHD_ENOMEM) goto done;
   r.seconds = now_s() - c.t0;
   if (lhd_parallel_agree(c.io_failed)) {
     lhd_diag_set(diag, "cannot write the journal %s", journal_path);
