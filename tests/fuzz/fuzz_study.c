@@ -2,8 +2,8 @@
  * study loads, every section loader of the same file (optimization with its time domain,
  * doe, sensitivity, retrofit: studies/lhd_optimization_file.h; simulation:
  * studies/lhd_simulation_file.h, with the bucket of each load case; cycles:
- * studies/lhd_cycle_file.h). The input is written next to a link `vehicles` to the bundled vehicles, so
- * the bundled studies (the seeds, ./setup.sh fuzz) reach their sections. Any bytes must give a
+ * studies/lhd_cycle_file.h). The input is written next to a link `vehicles` to the bundled
+ * vehicles, so the bundled studies (the seeds, ./setup.sh fuzz) reach their sections. Any bytes must give a
  * result or a located error, without a crash, a leak, undefined behaviour or a hang. */
 #include <stddef.h>
 #include <stdint.h>
