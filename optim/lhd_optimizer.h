@@ -42,7 +42,10 @@ typedef int (*lhd_opt_gradient_fn)(void *ctx, const double *u, double f[2], doub
 typedef int (*lhd_opt_components_fn)(void *ctx, const double *u, double f[2], double *g,
                                      double *c, double *df, double *dg, double *dc);
 
-/* Called after every evaluation, in order (history). run: the sub-optimization's index. */
+/* Called after every evaluation. run: the sub-optimization's index. In order while the starts
+ * run one after another; with concurrent starts (lhd_opt_problem.open_start) one start's
+ * evaluations are in order but the starts' interleave, and the calls are serialized under a
+ * lock, from the starts' threads. */
 typedef void (*lhd_opt_record_fn)(void *user, size_t run, const double *u, const double f[2],
                                   const double *g, int status);
 
@@ -62,6 +65,17 @@ typedef struct {
   size_t n_components[2];                   /* parts of f[0] and f[1], each
                                                <= LHD_OPT_MAX_COMPONENTS; 0 or 1: not split */
   void *ctx;
+  /* Both NULL: every evaluation uses ctx, and the starts of lhd_opt_minimize run one after
+   * another. Otherwise every evaluation of one start (and of one lhd_opt_gradient) uses its
+   * own context open_start(ctx, run, threads), which eval, gradient and components may use
+   * concurrently with other such contexts (no shared mutable state); threads: the OpenMP
+   * threads an evaluation with it may use (0 = the default; 1 while starts run concurrently,
+   * so that the threads are never oversubscribed). NULL: out of memory. After all starts of
+   * the call have finished, close_start(ctx, start_ctx) is called for each opened context in
+   * start order, also after a failure: it appends what the start recorded (so the order of
+   * the evaluations does not depend on the thread count) and frees it. */
+  void *(*open_start)(void *ctx, size_t run, int threads);
+  void (*close_start)(void *ctx, void *start_ctx);
 } lhd_opt_problem;
 
 /* Where the gradient-based algorithms' gradients come from: the problem's gradient function
@@ -85,6 +99,10 @@ typedef struct {
   const volatile sig_atomic_t *stop; /* when set non-zero, stop as soon as possible; may be NULL */
   lhd_opt_record_fn record; /* may be NULL */
   void *record_user;
+  int threads;              /* OpenMP threads for concurrent starts, 0 = the OpenMP default;
+                               the starts run one after another with 1, without the problem's
+                               open_start, and for ISRES (NLopt's random numbers run on across
+                               the starts); results do not depend on it */
 } lhd_opt_settings;
 
 /* Defaults: SLSQP, 3 starts, seed 1, 300 evaluations, the problem's own (analytic) gradients

@@ -2,6 +2,7 @@
 
 #include <math.h>
 #include <nlopt.h>
+#include <omp.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -53,11 +54,12 @@ const char *lhd_opt_gradient_name(enum lhd_opt_gradient g) {
 
 const char *lhd_opt_code_name(int code) { return nlopt_result_to_string((nlopt_result)code); }
 
-/* State of one NLopt run: the last evaluated point is cached because NLopt asks for the
- * objective and the constraints of the same x in separate calls. */
+/* State of one NLopt run (one start): the last evaluated point is cached because NLopt asks
+ * for the objective and the constraints of the same x in separate calls. */
 typedef struct {
   const lhd_opt_problem *p;
   const lhd_opt_settings *s;
+  void *ctx;               /* the evaluations' context: p->ctx or the start's own */
   int objective;           /* index of the minimized objective */
   double eps;              /* bound on the other objective, or NaN */
   size_t run;
@@ -84,6 +86,15 @@ typedef struct {
 
 static int stopped(const run_state *rs) { return rs->s->stop && *rs->s->stop; }
 
+/* The evaluation reported to the settings' record function; serialized, since concurrent
+ * starts evaluate at the same time. */
+static void record(const run_state *rs, const double *u, const double f[2], const double *g,
+                   int status) {
+  if (!rs->s->record) return;
+#pragma omp critical(lhd_opt_record)
+  rs->s->record(rs->s->record_user, rs->run, u, f, g, status);
+}
+
 static size_t n_parts(const lhd_opt_problem *p) {
   return p->n_components[0] + p->n_components[1];
 }
@@ -95,15 +106,15 @@ static int evaluate_raw(run_state *rs, const double *u_in, double f[2], double *
   const lhd_opt_problem *p = rs->p;
   for (size_t i = 0; i < p->n; i++) u[i] = fmin(fmax(u_in[i], p->lower[i]), p->upper[i]);
   if (!c) c = parts;
-  int status = rs->split ? p->components(p->ctx, u, f, g, c, NULL, NULL, NULL)
-                         : p->eval(p->ctx, u, f, g);
+  int status = rs->split ? p->components(rs->ctx, u, f, g, c, NULL, NULL, NULL)
+                         : p->eval(rs->ctx, u, f, g);
   if (status) {
     f[0] = f[1] = BAD_OBJECTIVE;
     for (size_t j = 0; j < p->n_constraints; j++) g[j] = BAD_CONSTRAINT;
     for (size_t r = 0; rs->split && r < n_parts(p); r++) c[r] = BAD_OBJECTIVE;
   }
   rs->evaluations++;
-  if (rs->s->record) rs->s->record(rs->s->record_user, rs->run, u, f, g, status);
+  record(rs, u, f, g, status);
   return status;
 }
 
@@ -120,8 +131,8 @@ static int evaluate_gradient(run_state *rs, const double *u_in, double f[2], dou
   const lhd_opt_problem *p = rs->p;
   size_t n = p->n, nc = rs->split ? n_parts(p) : 0;
   for (size_t i = 0; i < n; i++) u[i] = fmin(fmax(u_in[i], p->lower[i]), p->upper[i]);
-  int status = rs->split ? p->components(p->ctx, u, f, g, rs->c, df, dg, dc)
-                         : p->gradient(p->ctx, u, f, g, df, dg);
+  int status = rs->split ? p->components(rs->ctx, u, f, g, rs->c, df, dg, dc)
+                         : p->gradient(rs->ctx, u, f, g, df, dg);
   if (status) {
     f[0] = f[1] = BAD_OBJECTIVE;
     for (size_t j = 0; j < p->n_constraints; j++) g[j] = BAD_CONSTRAINT;
@@ -134,7 +145,7 @@ static int evaluate_gradient(run_state *rs, const double *u_in, double f[2], dou
   for (size_t j = 0; j < p->n_constraints; j++) memcpy(rs->dg[j], dg + j * n, n * sizeof *dg);
   for (size_t r = 0; r < nc; r++) memcpy(rs->dc[r], dc + r * n, n * sizeof *dc);
   rs->evaluations++;
-  if (rs->s->record) rs->s->record(rs->s->record_user, rs->run, u, f, g, status);
+  record(rs, u, f, g, status);
   return status;
 }
 
@@ -272,105 +283,160 @@ static int better(const lhd_opt_point *cand, const lhd_opt_point *inc, int k) {
   return cand->violation < inc->violation;
 }
 
+/* One start of lhd_opt_minimize: its NLopt run and the point it returned. */
+typedef struct {
+  run_state rs;
+  double u[LHD_OPT_MAX_VARIABLES + 1]; /* the start point, then NLopt's result */
+  lhd_opt_point cand;                  /* the result evaluated again (when ran) */
+  int ran;                             /* not skipped because of the stop flag */
+  int status;                          /* LHD_OK, or LHD_EOPTIMIZER: NLopt could not be set up */
+} start_state;
+
+/* The NLopt run of one start (st->u its start point) with m constraints in nn variables
+ * (u, and t in epigraph form), and its result judged: st->cand. */
+static void run_start(start_state *st, size_t m, size_t nn, const double *tol) {
+  run_state *rs = &st->rs;
+  const lhd_opt_problem *p = rs->p;
+  const lhd_opt_settings *s = rs->s;
+  size_t n = p->n;
+  int objective = rs->objective;
+  double eps = rs->eps, *u = st->u;
+  if (stopped(rs)) return;
+  st->ran = 1;
+  rs->opt = nlopt_create(nlopt_of(s->algorithm), (unsigned)nn);
+  if (!rs->opt) {
+    st->status = LHD_EOPTIMIZER;
+    return;
+  }
+  double lower[LHD_OPT_MAX_VARIABLES + 1], upper[LHD_OPT_MAX_VARIABLES + 1];
+  memcpy(lower, p->lower, n * sizeof *lower);
+  memcpy(upper, p->upper, n * sizeof *upper);
+  if (rs->epigraph) { /* t starts on the objective at the start point: its parts' largest */
+    ensure_point_for(rs, u, 1);
+    u[n] = rs->f[objective];
+    lower[n] = -HUGE_VAL;
+    upper[n] = HUGE_VAL;
+  }
+  nlopt_set_lower_bounds(rs->opt, lower);
+  nlopt_set_upper_bounds(rs->opt, upper);
+  nlopt_set_min_objective(rs->opt, rs->epigraph ? nlopt_epigraph : nlopt_objective, rs);
+  if (m && nlopt_add_inequality_mconstraint(rs->opt, (unsigned)m, nlopt_constraints, rs, tol) < 0)
+    st->status = LHD_EOPTIMIZER;
+  nlopt_set_xtol_rel(rs->opt, s->xtol_rel);
+  nlopt_set_ftol_rel(rs->opt, s->ftol_rel);
+  /* gradient evaluations cost 2n + 1 evaluations each: budget NLopt's count accordingly */
+  size_t budget = rs->gradients ? s->max_evaluations / (2 * n + 1) + 1 : s->max_evaluations;
+  nlopt_set_maxeval(rs->opt, (int)budget);
+  if (s->algorithm == LHD_OPT_ISRES) nlopt_set_population(rs->opt, (unsigned)(20 * (n + 1)));
+  double fmin_val = 0.0;
+  nlopt_result code = st->status ? NLOPT_FAILURE : nlopt_optimize(rs->opt, u, &fmin_val);
+  nlopt_destroy(rs->opt);
+  rs->opt = NULL;
+  if (st->status) return;
+  /* Judge the returned point ourselves: evaluate it again (clamped), check feasibility. */
+  lhd_opt_point *cand = &st->cand;
+  for (size_t i = 0; i < n; i++) cand->u[i] = fmin(fmax(u[i], p->lower[i]), p->upper[i]);
+  cand->status = evaluate_raw(rs, cand->u, cand->f, cand->g, NULL);
+  double viol = max_violation(cand->g, p->n_constraints);
+  if (isfinite(eps)) viol = fmax(viol, (cand->f[1 - objective] - eps) / (fabs(eps) > 0 ? fabs(eps) : 1.0));
+  cand->violation = viol;
+  cand->feasible = cand->status == LHD_OK && viol <= s->feasibility_tol;
+  cand->nlopt_code = (int)code;
+  cand->interrupted = stopped(rs);
+}
+
+/* How many starts run at once: the settings' threads, when the problem gives each start its
+ * own context and the algorithm draws no random numbers from NLopt (whose sequence runs on
+ * from one start to the next). */
+static int start_team(const lhd_opt_problem *p, const lhd_opt_settings *s) {
+  if (!p->open_start || s->algorithm == LHD_OPT_ISRES || s->starts < 2) return 1;
+  int threads = s->threads > 0 ? s->threads : omp_get_max_threads();
+  return threads < (int)s->starts ? threads : (int)s->starts;
+}
+
 int lhd_opt_minimize(const lhd_opt_problem *p, const lhd_opt_settings *s, int objective,
                      double eps, size_t run, lhd_opt_point *best) {
   if (!p || !s || !best || p->n == 0 || p->n > LHD_OPT_MAX_VARIABLES ||
       p->n_constraints > LHD_OPT_MAX_CONSTRAINTS || (objective != 0 && objective != 1) ||
-      s->starts == 0)
+      s->starts == 0 || !p->open_start != !p->close_start)
     return LHD_EINVAL;
   if (p->n_components[0] > LHD_OPT_MAX_COMPONENTS || p->n_components[1] > LHD_OPT_MAX_COMPONENTS)
     return LHD_EINVAL;
-  run_state *rs = calloc(1, sizeof *rs);
-  if (!rs) return LHD_ENOMEM;
-  rs->p = p;
-  rs->s = s;
-  rs->objective = objective;
-  rs->eps = eps;
-  rs->run = run;
-  rs->gradients = s->algorithm == LHD_OPT_SLSQP || s->algorithm == LHD_OPT_MMA;
+  size_t n_starts = s->starts;
+  start_state *st = calloc(n_starts, sizeof *st);
+  if (!st) return LHD_ENOMEM;
+  int team = start_team(p, s), status = LHD_OK;
+  int gradients = s->algorithm == LHD_OPT_SLSQP || s->algorithm == LHD_OPT_MMA;
   /* Only with the problem's own gradients: those are one-sided where two parts of a maximum
    * tie, and a gradient method cannot converge on the kink there; central differences
    * straddle it and average the parts' slopes, which lets it converge, so that mode keeps
    * the plain form (and its results). */
-  rs->split = rs->gradients && analytic(rs) && p->components && n_parts(p) > 0;
-  rs->epigraph = rs->split && p->n_components[objective] > 1;
-  rs->split_eps = rs->split && isfinite(eps) && p->n_components[1 - objective] > 1;
-  size_t n = p->n, nn = n + (rs->epigraph ? 1 : 0);
-  size_t m = p->n_constraints + (rs->epigraph ? p->n_components[objective] : 0) +
-             (isfinite(eps) ? (rs->split_eps ? p->n_components[1 - objective] : 1) : 0);
+  int split = gradients && p->gradient && s->gradient == LHD_OPT_GRADIENT_ANALYTIC &&
+              p->components && n_parts(p) > 0;
+  int epigraph = split && p->n_components[objective] > 1;
+  int split_eps = split && isfinite(eps) && p->n_components[1 - objective] > 1;
+  size_t n = p->n, nn = n + (epigraph ? 1 : 0);
+  size_t m = p->n_constraints + (epigraph ? p->n_components[objective] : 0) +
+             (isfinite(eps) ? (split_eps ? p->n_components[1 - objective] : 1) : 0);
+  /* the start points in start order, so that they do not depend on the thread count */
   uint64_t rng = (uint64_t)s->seed * 0x2545F4914F6CDD1Dull + run;
   nlopt_srand(s->seed + run);
-  lhd_opt_point incumbent;
-  memset(&incumbent, 0, sizeof incumbent);
-  int have_incumbent = 0, status = LHD_OK;
-  double tol[LHD_OPT_MAX_CONSTRAINTS + 2 * LHD_OPT_MAX_COMPONENTS + 1];
-  for (size_t j = 0; j < m; j++) tol[j] = 1e-9;
-  for (size_t start = 0; start < s->starts && !status; start++) {
-    if (stopped(rs)) break;
-    double u[LHD_OPT_MAX_VARIABLES + 1];
+  size_t opened = 0;
+  for (size_t k = 0; k < n_starts; k++, opened++) {
+    run_state *rs = &st[k].rs;
+    rs->p = p;
+    rs->s = s;
+    rs->objective = objective;
+    rs->eps = eps;
+    rs->run = run;
+    rs->gradients = gradients;
+    rs->split = split;
+    rs->epigraph = epigraph;
+    rs->split_eps = split_eps;
     for (size_t i = 0; i < n; i++)
-      u[i] = start == 0 ? fmin(fmax(p->start[i], p->lower[i]), p->upper[i])
-                        : p->lower[i] + uniform01(&rng) * (p->upper[i] - p->lower[i]);
-    rs->opt = nlopt_create(nlopt_of(s->algorithm), (unsigned)nn);
-    if (!rs->opt) {
-      status = LHD_EOPTIMIZER;
+      st[k].u[i] = k == 0 ? fmin(fmax(p->start[i], p->lower[i]), p->upper[i])
+                          : p->lower[i] + uniform01(&rng) * (p->upper[i] - p->lower[i]);
+    rs->ctx = p->open_start ? p->open_start(p->ctx, run, team > 1 ? 1 : s->threads) : p->ctx;
+    if (!rs->ctx) {
+      status = LHD_ENOMEM;
       break;
     }
-    rs->have = rs->have_grad = 0;
-    double lower[LHD_OPT_MAX_VARIABLES + 1], upper[LHD_OPT_MAX_VARIABLES + 1];
-    memcpy(lower, p->lower, n * sizeof *lower);
-    memcpy(upper, p->upper, n * sizeof *upper);
-    if (rs->epigraph) { /* t starts on the objective at the start point: its parts' largest */
-      ensure_point_for(rs, u, 1);
-      u[n] = rs->f[objective];
-      lower[n] = -HUGE_VAL;
-      upper[n] = HUGE_VAL;
-    }
-    nlopt_set_lower_bounds(rs->opt, lower);
-    nlopt_set_upper_bounds(rs->opt, upper);
-    nlopt_set_min_objective(rs->opt, rs->epigraph ? nlopt_epigraph : nlopt_objective, rs);
-    if (m && nlopt_add_inequality_mconstraint(rs->opt, (unsigned)m, nlopt_constraints, rs, tol) < 0)
-      status = LHD_EOPTIMIZER;
-    nlopt_set_xtol_rel(rs->opt, s->xtol_rel);
-    nlopt_set_ftol_rel(rs->opt, s->ftol_rel);
-    /* gradient evaluations cost 2n + 1 evaluations each: budget NLopt's count accordingly */
-    size_t budget = rs->gradients ? s->max_evaluations / (2 * n + 1) + 1 : s->max_evaluations;
-    nlopt_set_maxeval(rs->opt, (int)budget);
-    if (s->algorithm == LHD_OPT_ISRES) nlopt_set_population(rs->opt, (unsigned)(20 * (n + 1)));
-    double fmin_val = 0.0;
-    nlopt_result code = status ? NLOPT_FAILURE : nlopt_optimize(rs->opt, u, &fmin_val);
-    nlopt_destroy(rs->opt);
-    rs->opt = NULL;
-    if (status) break;
-    /* Judge the returned point ourselves: evaluate it again (clamped), check feasibility. */
-    lhd_opt_point cand;
-    memset(&cand, 0, sizeof cand);
-    for (size_t i = 0; i < n; i++) cand.u[i] = fmin(fmax(u[i], p->lower[i]), p->upper[i]);
-    cand.status = evaluate_raw(rs, cand.u, cand.f, cand.g, NULL);
-    double viol = max_violation(cand.g, p->n_constraints);
-    if (isfinite(eps)) viol = fmax(viol, (cand.f[1 - objective] - eps) / (fabs(eps) > 0 ? fabs(eps) : 1.0));
-    cand.violation = viol;
-    cand.feasible = cand.status == LHD_OK && viol <= s->feasibility_tol;
-    cand.nlopt_code = (int)code;
-    cand.interrupted = stopped(rs);
-    if (!have_incumbent || better(&cand, &incumbent, objective)) {
-      incumbent = cand;
+  }
+  double tol[LHD_OPT_MAX_CONSTRAINTS + 2 * LHD_OPT_MAX_COMPONENTS + 1];
+  for (size_t j = 0; j < m; j++) tol[j] = 1e-9;
+  if (!status) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(team) if (team > 1)
+    for (size_t k = 0; k < n_starts; k++) run_start(&st[k], m, nn, tol);
+  }
+  /* the best result; starts in start order, so that ties go to the earlier start as when they
+   * run one after another */
+  lhd_opt_point incumbent;
+  memset(&incumbent, 0, sizeof incumbent);
+  int have_incumbent = 0;
+  size_t evaluations = 0;
+  for (size_t k = 0; !status && k < n_starts; k++) {
+    status = st[k].status;
+    evaluations += st[k].rs.evaluations;
+    if (!status && st[k].ran && (!have_incumbent || better(&st[k].cand, &incumbent, objective))) {
+      incumbent = st[k].cand;
       have_incumbent = 1;
     }
   }
   if (!status && !have_incumbent) {
     /* stopped before the first start: report the start point itself */
     memcpy(incumbent.u, p->start, n * sizeof *p->start);
-    incumbent.status = evaluate_raw(rs, incumbent.u, incumbent.f, incumbent.g, NULL);
+    incumbent.status = evaluate_raw(&st[0].rs, incumbent.u, incumbent.f, incumbent.g, NULL);
+    evaluations++;
     incumbent.feasible = 0;
     incumbent.nlopt_code = NLOPT_FORCED_STOP;
     incumbent.interrupted = 1;
   }
+  for (size_t k = 0; p->close_start && k < opened; k++) p->close_start(p->ctx, st[k].rs.ctx);
   if (!status) {
-    incumbent.evaluations = rs->evaluations;
+    incumbent.evaluations = evaluations;
     *best = incumbent;
   }
-  free(rs);
+  free(st);
   return status;
 }
 
@@ -383,8 +449,14 @@ int lhd_opt_gradient(const lhd_opt_problem *p, const lhd_opt_settings *s, const 
   if (!rs) return LHD_ENOMEM;
   rs->p = p;
   rs->s = s;
+  rs->ctx = p->open_start ? p->open_start(p->ctx, 0, s->threads) : p->ctx;
+  if (!rs->ctx) {
+    free(rs);
+    return LHD_ENOMEM;
+  }
   ensure_point(rs, u);
   ensure_gradient(rs);
+  if (p->close_start) p->close_start(p->ctx, rs->ctx);
   size_t n = p->n;
   for (int k = 0; k < 2; k++) memcpy(df + (size_t)k * n, rs->df[k], n * sizeof *df);
   if (dg)

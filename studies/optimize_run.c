@@ -3,6 +3,7 @@
 #include "lhd_optimize_run.h"
 
 #include <math.h>
+#include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,16 +14,65 @@ typedef struct {
   const lhd_opt_settings *settings;
   size_t runs;                       /* sub-optimizations lhd_opt_pareto runs at most */
   double f_base[2];                  /* objective values at the baseline, their units */
-  lhd_optimize_history_row *rows;
+  lhd_optimize_history_row *rows;    /* the history: the starts' parts appended in order */
   size_t n_rows, cap;
   int out_of_memory;
   const lhd_run_control *control;
   double started_s;
+  size_t recorded;                   /* evaluations so far, for the progress */
   double best_feasible;              /* lowest primary objective of a feasible evaluation */
   size_t searched[LHD_OPT_MAX_CONSTRAINTS]; /* the problem's constraints the search sees (those
                                         with a frequency-domain estimate), in order */
   size_t n_searched;
 } run_context;
+
+/* The evaluations of one start (lhd_opt_problem.open_start): only this start's thread touches
+ * it, so that starts can run concurrently; its rows join the history when the start's
+ * sub-optimization has finished (close_start). */
+typedef struct {
+  run_context *rc;
+  lhd_design_problem problem; /* the run's problem with the start's thread count */
+  size_t run;                 /* the sub-optimization, the rows' run */
+  lhd_optimize_history_row *rows;
+  size_t n_rows, cap;
+  int out_of_memory;
+} start_part;
+
+static void *open_start(void *ctx, size_t run, int threads) {
+  run_context *rc = ctx;
+  start_part *part = calloc(1, sizeof *part);
+  if (!part) return NULL;
+  part->rc = rc;
+  part->problem = *rc->problem;
+  part->problem.threads = threads;
+  part->run = run;
+  return part;
+}
+
+static void close_start(void *ctx, void *start_ctx) {
+  run_context *rc = ctx;
+  start_part *part = start_ctx;
+  size_t need = rc->n_rows + part->n_rows;
+  if (need > rc->cap) {
+    size_t cap = rc->cap ? rc->cap : 256;
+    while (cap < need) cap *= 2;
+    lhd_optimize_history_row *grown = realloc(rc->rows, cap * sizeof *grown);
+    if (grown) {
+      rc->rows = grown;
+      rc->cap = cap;
+    }
+  }
+  if (need <= rc->cap) {
+    memcpy(rc->rows + rc->n_rows, part->rows, part->n_rows * sizeof *part->rows);
+    rc->n_rows = need;
+  } else {
+    for (size_t i = 0; i < part->n_rows; i++) free(part->rows[i].reason);
+    rc->out_of_memory = 1;
+  }
+  if (part->out_of_memory) rc->out_of_memory = 1;
+  free(part->rows);
+  free(part);
+}
 
 static double now_s(void) {
   struct timespec ts;
@@ -44,21 +94,23 @@ int lhd_optimize_feasible(const lhd_design_problem *p, const lhd_design_eval *e,
  * static load under a mass variable). With c, also the objectives' parts
  * (lhd_design_components), relative to the baseline like their objective, and with dc their
  * gradients. */
-static int evaluate_with(run_context *rc, const double *u, double f[2], double *g, double *df,
-                         double *dg, double *c, double *dc) {
-  const lhd_design_problem *p = rc->problem;
-  if (rc->n_rows == rc->cap) {
-    size_t cap = rc->cap ? 2 * rc->cap : 256;
-    lhd_optimize_history_row *grown = realloc(rc->rows, cap * sizeof *grown);
+static int evaluate_with(start_part *part, const double *u, double f[2], double *g,
+                         double *df, double *dg, double *c, double *dc) {
+  const run_context *rc = part->rc;
+  const lhd_design_problem *p = &part->problem;
+  if (part->n_rows == part->cap) {
+    size_t cap = part->cap ? 2 * part->cap : 64;
+    lhd_optimize_history_row *grown = realloc(part->rows, cap * sizeof *grown);
     if (!grown) {
-      rc->out_of_memory = 1;
+      part->out_of_memory = 1;
       return LHD_ENOMEM;
     }
-    rc->rows = grown;
-    rc->cap = cap;
+    part->rows = grown;
+    part->cap = cap;
   }
-  lhd_optimize_history_row *row = &rc->rows[rc->n_rows++];
+  lhd_optimize_history_row *row = &part->rows[part->n_rows++];
   memset(row, 0, sizeof *row);
+  row->run = part->run;
   lhd_design_from_scaled(p, u, row->x);
   lhd_diag why;
   double dg_all[LHD_OPT_MAX_CONSTRAINTS * LHD_OPT_MAX_VARIABLES]; /* every constraint's */
@@ -69,7 +121,7 @@ static int evaluate_with(run_context *rc, const double *u, double f[2], double *
     const char *text = lhd_diag_text(&why, status);
     row->reason = malloc(strlen(text) + 1);
     if (row->reason) strcpy(row->reason, text);
-    else rc->out_of_memory = 1;
+    else part->out_of_memory = 1;
     return status;
   }
   for (int k = 0; k < 2; k++) f[k] = row->eval.f[k] / rc->f_base[k];
@@ -105,22 +157,24 @@ static int evaluate_components(void *ctx, const double *u, double f[2], double *
   return evaluate_with(ctx, u, f, g, df, dg, c, dc);
 }
 
+/* Called under the optimizer's lock (lhd_opt_record_fn); the progress goes out from the
+ * runner's own thread only, the master of concurrent starts. */
 static void record(void *user, size_t run, const double *u, const double f[2], const double *g,
                    int status) {
   (void)u;
   run_context *rc = user;
   const lhd_design_problem *p = rc->problem;
-  if (rc->n_rows) rc->rows[rc->n_rows - 1].run = run;
+  rc->recorded++;
   int feasible = !status;
   for (size_t s = 0; feasible && s < rc->n_searched; s++)
     feasible = g[s] <= rc->settings->feasibility_tol;
   /* any feasible point seen so far (a sweep point's f1 bound is not checked here) */
   if (feasible) rc->best_feasible = fmin(rc->best_feasible, f[0] * rc->f_base[0]);
-  if (!rc->control->progress) return;
+  if (!rc->control->progress || omp_get_thread_num() != 0) return;
   char message[256];
   snprintf(message, sizeof message,
            "run %zu of %zu, %zu evaluations, %.1f s, best feasible %s %.5g", run + 1, rc->runs,
-           rc->n_rows, now_s() - rc->started_s, p->objectives[0].column, rc->best_feasible);
+           rc->recorded, now_s() - rc->started_s, p->objectives[0].column, rc->best_feasible);
   rc->control->progress(rc->control->progress_user, message);
 }
 
@@ -371,7 +425,8 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
 
   lhd_opt_problem search = {.n = p->n_vars, .n_constraints = rc.n_searched,
                             .eval = evaluate, .gradient = evaluate_gradient,
-                            .components = evaluate_components, .ctx = &rc};
+                            .components = evaluate_components, .ctx = &rc,
+                            .open_start = open_start, .close_start = close_start};
   for (int k = 0; k < 2; k++) search.n_components[k] = lhd_design_components(p, NULL, k, NULL);
   double lower[LHD_OPT_MAX_VARIABLES], upper[LHD_OPT_MAX_VARIABLES];
   for (size_t i = 0; i < p->n_vars; i++) {
@@ -384,6 +439,7 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
   settings.stop = options->control.stop;
   settings.record = record;
   settings.record_user = &rc;
+  settings.threads = options->control.threads;
   lhd_opt_point *pts = NULL;
   size_t n_pts = 0;
   if (p->n_objectives == 1) { /* the optimum alone, with every start */

@@ -1,0 +1,231 @@
+/* Concurrent multi-starts of the NLopt driver: each start evaluates with its own context
+ * (lhd_opt_problem.open_start) and its records join the history in start order, so the
+ * history and the result must be bit-identical to the starts run one after another with the
+ * plain context, for any thread count. The problem has several local minima, so that the
+ * starts end in different basins and the choice among them matters:
+ *   f0 = sum_i (u_i^2 / 20 - cos u_i), local minima near u_i = 2 k pi, the global one
+ *        f0 = -2 at u = 0 (every term >= -1, equal at u_i = 0);
+ *   f1 = (u_0 - 2)^2 + u_1^2;  g = u_0 + u_1 - 3 <= 0.
+ * The serial run is the oracle of the concurrent ones; the global minimum, the oracle of the
+ * serial one. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <string.h>
+
+#include <cmocka.h>
+#include <omp.h>
+
+#include "lhd_error.h"
+#include "lhd_optimizer.h"
+#include "test_helpers.h"
+
+#define N 2
+
+typedef struct {
+  size_t run;
+  double u[N], f[2], g;
+} row;
+
+/* A history (the plain context) or one start's part of it (a start's context). */
+typedef struct history {
+  struct history *whole; /* the history a start's part joins; NULL for the history itself */
+  size_t run;
+  row *rows;
+  size_t n, cap;
+  int threads; /* the budget open_start was given */
+} history;
+
+static void append(history *h, const row *r) {
+  if (h->n == h->cap) {
+    h->cap = h->cap ? 2 * h->cap : 64;
+    h->rows = realloc(h->rows, h->cap * sizeof *h->rows);
+    assert_non_null(h->rows);
+  }
+  h->rows[h->n++] = *r;
+}
+
+static int multimodal(void *ctx, const double *u, double f[2], double *g) {
+  history *h = ctx;
+  f[0] = 0.0;
+  for (int i = 0; i < N; i++) f[0] += u[i] * u[i] / 20.0 - cos(u[i]);
+  f[1] = (u[0] - 2.0) * (u[0] - 2.0) + u[1] * u[1];
+  g[0] = u[0] + u[1] - 3.0;
+  row r = {.run = h->run, .u = {u[0], u[1]}, .f = {f[0], f[1]}, .g = g[0]};
+  append(h, &r);
+  return LHD_OK;
+}
+
+static int multimodal_gradient(void *ctx, const double *u, double f[2], double *g, double *df,
+                               double *dg) {
+  for (int i = 0; i < N; i++) {
+    df[i] = u[i] / 10.0 + sin(u[i]);
+    dg[i] = 1.0;
+  }
+  df[N] = 2.0 * (u[0] - 2.0);
+  df[N + 1] = 2.0 * u[1];
+  return multimodal(ctx, u, f, g);
+}
+
+/* The serial history has no run per row from the evaluation: the record function gives it. */
+static void record_run(void *user, size_t run, const double *u, const double f[2],
+                       const double *g, int status) {
+  (void)u, (void)f, (void)g, (void)status;
+  history *h = user;
+  if (!h->whole) h->rows[h->n - 1].run = run;
+}
+
+static size_t recorded;
+static void count_records(void *user, size_t run, const double *u, const double f[2],
+                          const double *g, int status) {
+  (void)user, (void)run, (void)u, (void)f, (void)g, (void)status;
+  recorded++; /* the driver serializes the calls */
+}
+
+static void *open_part(void *ctx, size_t run, int threads) {
+  history *part = calloc(1, sizeof *part);
+  if (!part) return NULL;
+  part->whole = ctx;
+  part->run = run;
+  part->threads = threads;
+  history *whole = ctx;
+  whole->threads = threads; /* the last budget given, all the same within a call */
+  return part;
+}
+
+static void close_part(void *ctx, void *start_ctx) {
+  history *whole = ctx, *part = start_ctx;
+  for (size_t i = 0; i < part->n; i++) append(whole, &part->rows[i]);
+  free(part->rows);
+  free(part);
+}
+
+static lhd_opt_problem problem(history *h, int concurrent, int analytic) {
+  lhd_opt_problem p = {.n = N, .n_constraints = 1, .eval = multimodal, .ctx = h,
+                       .gradient = analytic ? multimodal_gradient : NULL,
+                       .open_start = concurrent ? open_part : NULL,
+                       .close_start = concurrent ? close_part : NULL,
+                       .lower = {-6, -6}, .upper = {6, 6}, .start = {5.5, -5.0}};
+  return p;
+}
+
+static void assert_same_history(const history *a, const history *b) {
+  assert_int_equal(a->n, b->n);
+  for (size_t i = 0; i < a->n; i++) assert_memory_equal(&a->rows[i], &b->rows[i], sizeof(row));
+}
+
+/* The point without its evaluation count's padding: every field compared bit for bit. */
+static void assert_same_point(const lhd_opt_point *a, const lhd_opt_point *b) {
+  assert_memory_equal(a->u, b->u, sizeof a->u);
+  assert_memory_equal(a->f, b->f, sizeof a->f);
+  assert_memory_equal(a->g, b->g, sizeof a->g);
+  assert_int_equal(a->status, b->status);
+  assert_int_equal(a->feasible, b->feasible);
+  assert_memory_equal(&a->violation, &b->violation, sizeof a->violation);
+  assert_int_equal(a->nlopt_code, b->nlopt_code);
+  assert_int_equal(a->evaluations, b->evaluations);
+  assert_int_equal(a->interrupted, b->interrupted);
+}
+
+static void minimize_case(enum lhd_opt_algorithm algorithm, int analytic) {
+  lhd_opt_settings s;
+  lhd_opt_settings_default(&s);
+  s.algorithm = algorithm;
+  s.starts = 6;
+  s.seed = 7;
+  s.threads = 1;
+  s.record = record_run;
+  history serial = {0};
+  s.record_user = &serial;
+  lhd_opt_problem p = problem(&serial, 0, analytic);
+  lhd_opt_point ref;
+  assert_int_equal(lhd_opt_minimize(&p, &s, 0, NAN, 4, &ref), LHD_OK);
+  /* the global minimum is found by one of the starts; the problem's start alone, in another
+     basin, does not find it */
+  assert_true(ref.feasible);
+  assert_close_abs(ref.f[0], -2.0, 1e-6);
+  history alone = {0};
+  lhd_opt_settings one = s;
+  one.starts = 1;
+  one.record_user = &alone;
+  lhd_opt_problem p1 = problem(&alone, 0, analytic);
+  lhd_opt_point first;
+  assert_int_equal(lhd_opt_minimize(&p1, &one, 0, NAN, 4, &first), LHD_OK);
+  assert_true(first.f[0] > -2.0 + 0.1);
+  free(alone.rows);
+  assert_int_equal(ref.evaluations, serial.n);
+  for (size_t i = 0; i < serial.n; i++) assert_int_equal(serial.rows[i].run, 4);
+  for (int threads = 1; threads <= 3; threads++) {
+    history whole = {0};
+    lhd_opt_settings c = s;
+    c.threads = threads;
+    c.record = count_records;
+    recorded = 0;
+    lhd_opt_problem q = problem(&whole, 1, analytic);
+    lhd_opt_point best;
+    assert_int_equal(lhd_opt_minimize(&q, &c, 0, NAN, 4, &best), LHD_OK);
+    assert_same_point(&best, &ref);
+    assert_same_history(&whole, &serial);
+    assert_int_equal(recorded, serial.n);
+    /* concurrent starts evaluate single-threaded: never more threads than asked for */
+    assert_int_equal(whole.threads, threads > 1 ? 1 : threads);
+    free(whole.rows);
+  }
+  free(serial.rows);
+}
+
+static void test_concurrent_starts_slsqp(void **state) {
+  (void)state;
+  minimize_case(LHD_OPT_SLSQP, 0);
+  minimize_case(LHD_OPT_SLSQP, 1);
+}
+
+static void test_concurrent_starts_mma_cobyla(void **state) {
+  (void)state;
+  minimize_case(LHD_OPT_MMA, 1);
+  minimize_case(LHD_OPT_COBYLA, 0);
+}
+
+/* The Pareto sweep: its end points use every start (concurrently), its sweep points one each,
+ * warm-started from their neighbour; the front and the history are those of the serial run. */
+static void test_concurrent_starts_pareto(void **state) {
+  (void)state;
+  lhd_opt_settings s;
+  lhd_opt_settings_default(&s);
+  s.starts = 4;
+  s.threads = 1;
+  s.record = record_run;
+  history serial = {0};
+  s.record_user = &serial;
+  lhd_opt_problem p = problem(&serial, 0, 1);
+  lhd_opt_point *ref = NULL;
+  size_t n_ref = 0;
+  assert_int_equal(lhd_opt_pareto(&p, &s, 6, &ref, &n_ref), LHD_OK);
+  assert_true(n_ref >= 2);
+  for (int threads = 1; threads <= 3; threads++) {
+    history whole = {0};
+    lhd_opt_settings c = s;
+    c.threads = threads;
+    c.record = count_records;
+    lhd_opt_problem q = problem(&whole, 1, 1);
+    lhd_opt_point *pts = NULL;
+    size_t n = 0;
+    assert_int_equal(lhd_opt_pareto(&q, &c, 6, &pts, &n), LHD_OK);
+    assert_int_equal(n, n_ref);
+    for (size_t i = 0; i < n; i++) assert_same_point(&pts[i], &ref[i]);
+    assert_same_history(&whole, &serial);
+    free(pts);
+    free(whole.rows);
+  }
+  free(ref);
+  free(serial.rows);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_concurrent_starts_slsqp),
+      cmocka_unit_test(test_concurrent_starts_mma_cobyla),
+      cmocka_unit_test(test_concurrent_starts_pareto),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
