@@ -338,7 +338,8 @@ static void run_start(start_state *st, size_t m, size_t nn, const double *tol) {
   for (size_t i = 0; i < n; i++) cand->u[i] = fmin(fmax(u[i], p->lower[i]), p->upper[i]);
   cand->status = evaluate_raw(rs, cand->u, cand->f, cand->g, NULL);
   double viol = max_violation(cand->g, p->n_constraints);
-  if (isfinite(eps)) viol = fmax(viol, (cand->f[1 - objective] - eps) / (fabs(eps) > 0 ? fabs(eps) : 1.0));
+  if (isfinite(eps))
+    viol = fmax(viol, (cand->f[1 - objective] - eps) / (fabs(eps) > 0 ? fabs(eps) : 1.0));
   cand->violation = viol;
   cand->feasible = cand->status == LHD_OK && viol <= s->feasibility_tol;
   cand->nlopt_code = (int)code;

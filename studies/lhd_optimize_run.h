@@ -38,7 +38,8 @@ extern "C" {
 #endif
 
 typedef struct {
-  lhd_run_control control; /* threads across scenarios, progress ("run 2 of 7, 480
+  lhd_run_control control; /* threads across the starts of a minimization with several, else
+                              across scenarios; progress ("run 2 of 7, 480
                               evaluations, 3.1 s, best feasible a8_m_per_s2 0.512"), stop flag:
                               a stopped run returns what it has found, with interrupted set */
   int override_seed;       /* non-zero: use seed instead of the study's optimizer.seed */
@@ -54,7 +55,8 @@ typedef struct {
                                       g_scale */
 } lhd_optimize_design;
 
-/* One evaluation of the search, in the order the optimizer asked for them. */
+/* One evaluation of the search, in the order the optimizer asked for them when its starts run
+ * one after another (concurrent starts' evaluations are put in that order). */
 typedef struct {
   size_t run;            /* index of the sub-optimization of lhd_opt_pareto: 0 min f1, 1 min
                             f2, then the lexicographic end point, the sweep, the polishing */
