@@ -8,13 +8,17 @@
  *   f1 = (u_0 - 2)^2 + u_1^2;  g = u_0 + u_1 - 3 <= 0.
  * The serial run is the oracle of the concurrent ones; the global minimum, the oracle of the
  * serial one. */
+#define _POSIX_C_SOURCE 200809L
 #include <setjmp.h>
+#include <signal.h>
 #include <stdarg.h>
+#include <stdatomic.h>
 #include <stddef.h>
 #include <string.h>
 
 #include <cmocka.h>
-#include <omp.h>
+#include <pthread.h>
+#include <time.h>
 
 #include "lhd_error.h"
 #include "lhd_optimizer.h"
@@ -34,7 +38,12 @@ typedef struct history {
   row *rows;
   size_t n, cap;
   int threads; /* the budget open_start was given */
+  pthread_t worker; /* a start's part: the thread that evaluated it */
+  size_t elsewhere; /* the history: starts evaluated on another thread than the caller's */
 } history;
+
+/* Evaluations that take a while (0.2 ms), so that every thread of the team gets a start. */
+static int slow;
 
 static void append(history *h, const row *r) {
   if (h->n == h->cap) {
@@ -47,6 +56,8 @@ static void append(history *h, const row *r) {
 
 static int multimodal(void *ctx, const double *u, double f[2], double *g) {
   history *h = ctx;
+  if (slow) nanosleep(&(struct timespec){.tv_nsec = 200000}, NULL);
+  if (h->whole) h->worker = pthread_self();
   f[0] = 0.0;
   for (int i = 0; i < N; i++) f[0] += u[i] * u[i] / 20.0 - cos(u[i]);
   f[1] = (u[0] - 2.0) * (u[0] - 2.0) + u[1] * u[1];
@@ -95,6 +106,7 @@ static void *open_part(void *ctx, size_t run, int threads) {
 
 static void close_part(void *ctx, void *start_ctx) {
   history *whole = ctx, *part = start_ctx;
+  if (part->n && !pthread_equal(part->worker, pthread_self())) whole->elsewhere++;
   for (size_t i = 0; i < part->n; i++) append(whole, &part->rows[i]);
   free(part->rows);
   free(part);
@@ -167,8 +179,10 @@ static void minimize_case(enum lhd_opt_algorithm algorithm, int analytic) {
     assert_same_point(&best, &ref);
     assert_same_history(&whole, &serial);
     assert_int_equal(recorded, serial.n);
-    /* concurrent starts evaluate single-threaded: never more threads than asked for */
+    /* concurrent starts evaluate single-threaded: never more threads than asked for; and with
+       slow evaluations the other threads of the team get starts */
     assert_int_equal(whole.threads, threads > 1 ? 1 : threads);
+    if (slow) assert_true(threads > 1 ? whole.elsewhere > 0 : whole.elsewhere == 0);
     free(whole.rows);
   }
   free(serial.rows);
@@ -178,6 +192,14 @@ static void test_concurrent_starts_slsqp(void **state) {
   (void)state;
   minimize_case(LHD_OPT_SLSQP, 0);
   minimize_case(LHD_OPT_SLSQP, 1);
+}
+
+/* The same with evaluations slow enough that the starts surely overlap. */
+static void test_concurrent_starts_overlap(void **state) {
+  (void)state;
+  slow = 1;
+  minimize_case(LHD_OPT_SLSQP, 1);
+  slow = 0;
 }
 
 static void test_concurrent_starts_mma_cobyla(void **state) {
@@ -221,11 +243,56 @@ static void test_concurrent_starts_pareto(void **state) {
   free(serial.rows);
 }
 
+/* The stop flag, raised by an evaluation in the middle of the concurrent starts: every start
+ * stops at its next evaluation, the result is marked interrupted, and the history holds every
+ * evaluation made (as many as were recorded), in start order. */
+static volatile sig_atomic_t stop_flag;
+static atomic_size_t evaluations_before_stop;
+
+static int stopping(void *ctx, const double *u, double f[2], double *g) {
+  if (atomic_fetch_add(&evaluations_before_stop, 1) + 1 == 20) stop_flag = 1;
+  return multimodal(ctx, u, f, g);
+}
+
+static void test_concurrent_starts_stop(void **state) {
+  (void)state;
+  for (int threads = 1; threads <= 3; threads++) {
+    history whole = {0};
+    lhd_opt_problem q = problem(&whole, 1, 0);
+    q.eval = stopping;
+    lhd_opt_settings c;
+    lhd_opt_settings_default(&c);
+    c.starts = 6;
+    c.threads = threads;
+    c.stop = &stop_flag;
+    c.record = count_records;
+    stop_flag = 0;
+    evaluations_before_stop = 0;
+    slow = 1;
+    recorded = 0;
+    lhd_opt_point best;
+    assert_int_equal(lhd_opt_minimize(&q, &c, 0, NAN, 2, &best), LHD_OK);
+    slow = 0;
+    assert_true(best.interrupted);
+    assert_int_equal(whole.n, recorded);
+    assert_int_equal(whole.n, evaluations_before_stop);
+    assert_int_equal(best.evaluations, whole.n);
+    /* after the stop, each start in flight ends its gradient (2n = 4 evaluations), evaluates
+       the point NLopt asks for next with its gradient (5) and judges its result (1) */
+    print_message("threads %d: %zu evaluations\n", threads, whole.n);
+    assert_true(whole.n <= 20 + 10 * (size_t)threads);
+    for (size_t i = 0; i < whole.n; i++) assert_int_equal(whole.rows[i].run, 2);
+    free(whole.rows);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_concurrent_starts_slsqp),
+      cmocka_unit_test(test_concurrent_starts_overlap),
       cmocka_unit_test(test_concurrent_starts_mma_cobyla),
       cmocka_unit_test(test_concurrent_starts_pareto),
+      cmocka_unit_test(test_concurrent_starts_stop),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
