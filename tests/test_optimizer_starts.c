@@ -279,7 +279,6 @@ static void test_concurrent_starts_stop(void **state) {
     assert_int_equal(best.evaluations, whole.n);
     /* after the stop, each start in flight ends its gradient (2n = 4 evaluations), evaluates
        the point NLopt asks for next with its gradient (5) and judges its result (1) */
-    print_message("threads %d: %zu evaluations\n", threads, whole.n);
     assert_true(whole.n <= 20 + 10 * (size_t)threads);
     for (size_t i = 0; i < whole.n; i++) assert_int_equal(whole.rows[i].run, 2);
     free(whole.rows);
