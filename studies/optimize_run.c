@@ -63,7 +63,8 @@ static void close_start(void *ctx, void *start_ctx) {
     }
   }
   if (need <= rc->cap) {
-    memcpy(rc->rows + rc->n_rows, part->rows, part->n_rows * sizeof *part->rows);
+    if (part->n_rows) /* a start stopped before its first evaluation has no rows (NULL) */
+      memcpy(rc->rows + rc->n_rows, part->rows, part->n_rows * sizeof *part->rows);
     rc->n_rows = need;
   } else {
     for (size_t i = 0; i < part->n_rows; i++) free(part->rows[i].reason);
