@@ -52,7 +52,9 @@ for h in "${harnesses[@]}"; do
   echo "fuzz: $h for $secs s ($(ls "$work/seeds/$h" | wc -l) seeds," \
        "$(ls "$work/corpus/$h" | wc -l) in the corpus)"
   # stdin from /dev/null: an input naming /dev/stdin as its vehicle must not wait for a terminal
+  # lsan.supp: a leak inside libfyaml itself (the file says which)
   ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1} UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1} \
+    LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS} \
     "$bin" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -dict="$dict" -artifact_prefix="$work/crashes/$h/" \
     "$work/corpus/$h" "$work/seeds/$h" </dev/null >"$log" 2>&1
