@@ -28,3 +28,13 @@ void cli_timeseries_row(FILE *out, const lhd_simulate_sample *sample, size_t n_s
   for (size_t p = 0; p < n_contacts; p++) lhd_csv_number(out, sample->tyre_load_N[p], 0);
   if (bucket) lhd_csv_number(out, sample->bucket_force_N, 0);
 }
+
+void cli_timeseries_json_units(lhd_json *json) {
+  lhd_json_key(json, "units");
+  lhd_json_object_begin(json);
+  lhd_json_member_string(json, "acceleration", "m/s^2");
+  lhd_json_member_string(json, "vdv", "m/s^1.75");
+  lhd_json_member_string(json, "time", "s");
+  lhd_json_member_string(json, "gravity", "excluded");
+  lhd_json_object_end(json);
+}

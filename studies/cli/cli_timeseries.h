@@ -8,6 +8,7 @@
 #include <stdbool.h>
 #include <stdio.h>
 
+#include "lhd_json.h"
 #include "lhd_model.h"
 #include "lhd_simulate.h"
 #include "lhd_vehicle.h"
@@ -20,5 +21,8 @@ void cli_timeseries_header(FILE *out, const lhd_vehicle *vehicle,
 /* One sample's cells in the header's order, without the line end. */
 void cli_timeseries_row(FILE *out, const lhd_simulate_sample *sample, size_t n_stops,
                         size_t n_contacts, bool bucket);
+
+/* The "units" member of simulate's metrics.json (the time series' units; gravity excluded). */
+void cli_timeseries_json_units(lhd_json *json);
 
 #endif

@@ -187,13 +187,7 @@ static int write_metrics(FILE *out, const void *ctx) {
   lhd_json_member_integer(&j, "samples", (long long)res->samples);
   lhd_json_member_integer(&j, "seed", (long long)su->seed);
   lhd_json_member_number(&j, "warmup_s", su->config.warmup_s);
-  lhd_json_key(&j, "units");
-  lhd_json_object_begin(&j);
-  lhd_json_member_string(&j, "acceleration", "m/s^2");
-  lhd_json_member_string(&j, "vdv", "m/s^1.75");
-  lhd_json_member_string(&j, "time", "s");
-  lhd_json_member_string(&j, "gravity", "excluded");
-  lhd_json_object_end(&j);
+  cli_timeseries_json_units(&j);
   lhd_wbv_json_axes(&j, res->axis, lhd_wbv_health_weighting, lhd_wbv_health_k,
                     r->res.exposure.a8_axis_m_s2, r->res.exposure.vdv_axis_m_s175);
   lhd_json_member_number(&j, "vector_sum", r->res.vector_sum_m_s2);

@@ -155,13 +155,7 @@ static int write_metrics(FILE *out, const void *ctx) {
   lhd_json_member_integer(&j, "samples", (long long)res->cycle.samples);
   lhd_json_member_integer(&j, "seed", (long long)res->seed);
   lhd_json_member_number(&j, "warmup_s", r->spec.warmup_s);
-  lhd_json_key(&j, "units");
-  lhd_json_object_begin(&j);
-  lhd_json_member_string(&j, "acceleration", "m/s^2");
-  lhd_json_member_string(&j, "vdv", "m/s^1.75");
-  lhd_json_member_string(&j, "time", "s");
-  lhd_json_member_string(&j, "gravity", "excluded");
-  lhd_json_object_end(&j);
+  cli_timeseries_json_units(&j);
   lhd_json_key(&j, "phases");
   lhd_json_array_begin(&j);
   for (size_t i = 0; i < res->n_phases; i++) {
