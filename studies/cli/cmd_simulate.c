@@ -76,6 +76,7 @@ typedef struct {
   uint64_t seed;
   cli_settings settings; /* --set NAME=VALUE */
   lhd_iso2631_5_person person; /* ISO 2631-5 Annex C inputs */
+  char cycle_names[LHD_DIAG_TEXT_MAX]; /* the study's cycles, each after a space */
 } options;
 
 static int usage(const char *fmt, const char *arg) {
@@ -355,7 +356,8 @@ static int prepare(const options *o, run *r) {
   lhd_simulate_run_options ro = {.duration_s = o->duration_s, .override_seed = o->seed_given,
                                  .seed = o->seed, .study_path = path, .person = o->person};
   if (lhd_simulate_run_find_scenario(&r->study, o->scenario, &ro.scenario, &message)) {
-    cli_error("simulate: %s", message.text);
+    cli_error("simulate: %s%s%s", message.text, o->cycle_names[0] ? "; and the cycles:" : "",
+              o->cycle_names);
     return LHD_EXIT_FAILURE;
   }
   if (lhd_simulation_file_load(path, &r->study.vehicle, &r->spec, &message)) {
@@ -382,8 +384,8 @@ int lhd_cmd_simulate(int argc, char **argv) {
     return LHD_EXIT_USAGE;
   }
   char resolved[4096];
-  int is_cycle =
-      cli_study_has_cycle(cli_resolve_input(o.study_path, resolved, sizeof resolved), o.scenario);
+  int is_cycle = cli_study_has_cycle(cli_resolve_input(o.study_path, resolved, sizeof resolved),
+                                     o.scenario, o.cycle_names, sizeof o.cycle_names);
   if (is_cycle < 0) return LHD_EXIT_FAILURE;
   if (o.cycle || is_cycle) {
     if (report || o.duration_s > 0.0) {

@@ -36,14 +36,19 @@ typedef struct {
   cli_progress progress;
 } cycle_run;
 
-int cli_study_has_cycle(const char *path, const char *name) {
+int cli_study_has_cycle(const char *path, const char *name, char *names, size_t size) {
   lhd_study study;
   lhd_cycle_set set;
   lhd_diag why = {0};
   int found = 0;
+  if (names && size) names[0] = '\0';
   if (!lhd_study_file_load(path, &study, &why)) {
     if (!lhd_cycle_file_load(path, &study, &set, &why)) {
       found = lhd_cycle_find(&set, name) != NULL;
+      for (size_t c = 0, used = 0; names && c < set.n_cycles && used < size; c++) {
+        int n = snprintf(names + used, size - used, " %s", set.cycles[c].name);
+        used += n > 0 ? (size_t)n : 0;
+      }
       lhd_cycle_set_free(&set);
     } else {
       cli_error("%s", why.text);

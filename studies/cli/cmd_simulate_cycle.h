@@ -20,8 +20,9 @@ typedef struct {
 
 /* Whether study file `path` (resolved) has a cycle called `name`: 1 yes, 0 no (also when the
  * study itself does not load: the scenario path reports that), -1 when its cycles section is
- * bad (the message is printed). */
-int cli_study_has_cycle(const char *path, const char *name);
+ * bad (the message is printed). `names` (may be NULL) gets the study's cycle names, each after
+ * a space ("" for none), cut to `size`, for a message naming what the study has. */
+int cli_study_has_cycle(const char *path, const char *name, char *names, size_t size);
 
 /* Run the cycle and write DIR/timeseries.csv, phases.csv and metrics.json atomically; print the
  * summary. Returns the exit status; prints its own errors. */

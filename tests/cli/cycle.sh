@@ -107,6 +107,10 @@ expect_status 2 -- "$LHDOPT" simulate "$WORK/study/study.yaml" --cycle shuttle -
 expect_status 1 -- "$LHDOPT" simulate "$WORK/study/study.yaml" --cycle nowhere --out "$WORK/bad0"
 expect_grep "$WORK/err" "study small has no cycle 'nowhere'"
 expect_no_file "$WORK/bad0"
+# a name that is neither: the message lists the scenarios and the cycles
+expect_status 1 -- "$LHDOPT" simulate "$WORK/study/study.yaml" --scenario nowhere --out "$WORK/bad0"
+expect_grep "$WORK/err" "study small has no scenario 'nowhere'; it has: haul; and the cycles: shuttle"
+expect_no_file "$WORK/bad0"
 sed 's/rise: 0.2}}/rise: 0.2, push: 1}}/' "$WORK/study/study.yaml" > "$WORK/study/bad.yaml"
 expect_status 1 -- "$LHDOPT" simulate "$WORK/study/bad.yaml" --scenario shuttle --out "$WORK/bad1"
 expect_grep "$WORK/err" "bad.yaml:13:"
