@@ -49,6 +49,18 @@ typedef int (*lhd_opt_components_fn)(void *ctx, const double *u, double f[2], do
 typedef void (*lhd_opt_record_fn)(void *user, size_t run, const double *u, const double f[2],
                                   const double *g, int status);
 
+/* Task k of a lhd_opt_map_fn: fill values[n_values]; 0 or a negative LHD_E* status. */
+typedef int (*lhd_opt_task_fn)(void *job, size_t k, double *values);
+
+/* Run the n tasks task(job, k, values + k * n_values), k < n, wherever the implementation
+ * likes (in other processes of an MPI job), `threads` of them at a time in one process (0 =
+ * the OpenMP default), and hand this process every task's status[k] and values, in task
+ * order; a task a stop left out keeps the status it had. Every process of the job makes the
+ * same calls; returns 0, LHD_EINTERRUPTED (stopped) or another error, the same in every
+ * process. */
+typedef int (*lhd_opt_map_fn)(void *user, size_t n, size_t n_values, int threads,
+                              lhd_opt_task_fn task, void *job, int *status, double *values);
+
 typedef struct {
   size_t n;                                 /* design variables, <= LHD_OPT_MAX_VARIABLES */
   double lower[LHD_OPT_MAX_VARIABLES];      /* scaled bounds */
@@ -76,6 +88,19 @@ typedef struct {
    * the evaluations does not depend on the thread count) and frees it. */
   void *(*open_start)(void *ctx, size_t run, int threads);
   void (*close_start)(void *ctx, void *start_ctx);
+  /* May be NULL (it needs open_start). Otherwise the starts of lhd_opt_minimize (all but
+   * ISRES's) are the tasks of map(map_user, ...), each start opened where its task runs and
+   * its whole result, the context included, carried back in a record: save_start(ctx,
+   * start_ctx, values) writes the context into start_values doubles and frees it (0, or
+   * LHD_ERANGE when it does not fit: the start then runs again in every process);
+   * load_start(ctx, run, values) makes of them a context that close_start takes like
+   * open_start's (NULL: out of memory). The settings' stop must read the same in every
+   * process outside map's tasks, so that all take the same path. */
+  lhd_opt_map_fn map;
+  void *map_user;
+  size_t start_values;
+  int (*save_start)(void *ctx, const void *start_ctx, double *values);
+  void *(*load_start)(void *ctx, size_t run, const double *values);
 } lhd_opt_problem;
 
 /* Where the gradient-based algorithms' gradients come from: the problem's gradient function

@@ -355,11 +355,112 @@ static int start_team(const lhd_opt_problem *p, const lhd_opt_settings *s) {
   return threads < (int)s->starts ? threads : (int)s->starts;
 }
 
+/* The starts of one lhd_opt_minimize and what they share. */
+typedef struct {
+  const lhd_opt_problem *p;
+  const lhd_opt_settings *s;
+  start_state *st;
+  size_t n_starts, m, nn, run;
+  const double *tol;
+  int start_threads; /* the threads of a start's context (open_start) */
+} starts_job;
+
+/* The starts here: each its own context (or the problem's), concurrently over `team` threads
+ * when the contexts allow it. */
+static int run_starts_here(starts_job *job, int team) {
+  const lhd_opt_problem *p = job->p;
+  for (size_t k = 0; k < job->n_starts; k++) {
+    run_state *rs = &job->st[k].rs;
+    rs->ctx = p->open_start ? p->open_start(p->ctx, job->run, job->start_threads) : p->ctx;
+    if (!rs->ctx) return LHD_ENOMEM;
+  }
+#pragma omp parallel for schedule(dynamic, 1) num_threads(team) if (team > 1)
+  for (size_t k = 0; k < job->n_starts; k++) run_start(&job->st[k], job->m, job->nn, job->tol);
+  return LHD_OK;
+}
+
+/* What a start's record carries besides its context (lhd_opt_problem.save_start). */
+typedef struct {
+  int status, ran;
+  size_t evaluations;
+  lhd_opt_point cand;
+} start_outcome;
+
+#define OUTCOME_VALUES ((sizeof(start_outcome) + sizeof(double) - 1) / sizeof(double))
+#define START_NOT_RUN 1 /* a task's status until it ran (LHD_E* are negative) */
+
+/* Task k of the map: start k run on a copy of its state (st[k] stays the start point, in case
+ * it has to run again), its outcome and its context saved into the record. */
+static int start_task(void *data, size_t k, double *values) {
+  starts_job *job = data;
+  const lhd_opt_problem *p = job->p;
+  start_state *w = malloc(sizeof *w);
+  if (!w) return LHD_ENOMEM;
+  *w = job->st[k];
+  w->rs.ctx = p->open_start(p->ctx, job->run, job->start_threads);
+  if (!w->rs.ctx) {
+    free(w);
+    return LHD_ENOMEM;
+  }
+  run_start(w, job->m, job->nn, job->tol);
+  start_outcome o;
+  memset(&o, 0, sizeof o); /* no indeterminate padding on the wire */
+  o.status = w->status;
+  o.ran = w->ran;
+  o.evaluations = w->rs.evaluations;
+  o.cand = w->cand;
+  memcpy(values, &o, sizeof o);
+  int status = p->save_start(p->ctx, w->rs.ctx, values + OUTCOME_VALUES);
+  free(w);
+  return status;
+}
+
+/* The starts as the tasks of the problem's map; every process then holds every start's
+ * outcome and context, as if it had run them all. A start whose context did not fit its
+ * record runs again here; one a stop left out did not run and has an empty context. */
+static int run_starts_mapped(starts_job *job, int team) {
+  const lhd_opt_problem *p = job->p;
+  size_t n = job->n_starts, n_values = OUTCOME_VALUES + p->start_values;
+  int *task_status = malloc(n * sizeof *task_status);
+  double *values = calloc(n * n_values, sizeof *values);
+  if (!task_status || !values) {
+    free(task_status);
+    free(values);
+    return LHD_ENOMEM;
+  }
+  for (size_t k = 0; k < n; k++) task_status[k] = START_NOT_RUN;
+  int status = p->map(p->map_user, n, n_values, team, start_task, job, task_status, values);
+  if (status == LHD_EINTERRUPTED) status = LHD_OK; /* the starts not run are left out */
+  for (size_t k = 0; !status && k < n; k++) {
+    start_state *st = &job->st[k];
+    const double *v = values + k * n_values;
+    if (task_status[k] == LHD_OK) {
+      start_outcome o;
+      memcpy(&o, v, sizeof o);
+      st->status = o.status;
+      st->ran = o.ran;
+      st->rs.evaluations = o.evaluations;
+      st->cand = o.cand;
+      st->rs.ctx = p->load_start(p->ctx, job->run, v + OUTCOME_VALUES);
+    } else if (task_status[k] == START_NOT_RUN || task_status[k] == LHD_ERANGE) {
+      st->rs.ctx = p->open_start(p->ctx, job->run, job->start_threads);
+      if (st->rs.ctx && task_status[k] == LHD_ERANGE) run_start(st, job->m, job->nn, job->tol);
+    } else {
+      status = task_status[k];
+    }
+    if (!status && !st->rs.ctx) status = LHD_ENOMEM;
+  }
+  free(task_status);
+  free(values);
+  return status;
+}
+
 int lhd_opt_minimize(const lhd_opt_problem *p, const lhd_opt_settings *s, int objective,
                      double eps, size_t run, lhd_opt_point *best) {
   if (!p || !s || !best || p->n == 0 || p->n > LHD_OPT_MAX_VARIABLES ||
       p->n_constraints > LHD_OPT_MAX_CONSTRAINTS || (objective != 0 && objective != 1) ||
-      s->starts == 0 || !p->open_start != !p->close_start)
+      s->starts == 0 || !p->open_start != !p->close_start ||
+      (p->map && (!p->open_start || !p->save_start || !p->load_start)))
     return LHD_EINVAL;
   if (p->n_components[0] > LHD_OPT_MAX_COMPONENTS || p->n_components[1] > LHD_OPT_MAX_COMPONENTS)
     return LHD_EINVAL;
@@ -382,8 +483,7 @@ int lhd_opt_minimize(const lhd_opt_problem *p, const lhd_opt_settings *s, int ob
   /* the start points in start order, so that they do not depend on the thread count */
   uint64_t rng = (uint64_t)s->seed * 0x2545F4914F6CDD1Dull + run;
   nlopt_srand(s->seed + run);
-  size_t opened = 0;
-  for (size_t k = 0; k < n_starts; k++, opened++) {
+  for (size_t k = 0; k < n_starts; k++) {
     run_state *rs = &st[k].rs;
     rs->p = p;
     rs->s = s;
@@ -397,18 +497,14 @@ int lhd_opt_minimize(const lhd_opt_problem *p, const lhd_opt_settings *s, int ob
     for (size_t i = 0; i < n; i++)
       st[k].u[i] = k == 0 ? fmin(fmax(p->start[i], p->lower[i]), p->upper[i])
                           : p->lower[i] + uniform01(&rng) * (p->upper[i] - p->lower[i]);
-    rs->ctx = p->open_start ? p->open_start(p->ctx, run, team > 1 ? 1 : s->threads) : p->ctx;
-    if (!rs->ctx) {
-      status = LHD_ENOMEM;
-      break;
-    }
   }
   double tol[LHD_OPT_MAX_CONSTRAINTS + 2 * LHD_OPT_MAX_COMPONENTS + 1];
   for (size_t j = 0; j < m; j++) tol[j] = 1e-9;
-  if (!status) {
-#pragma omp parallel for schedule(dynamic, 1) num_threads(team) if (team > 1)
-    for (size_t k = 0; k < n_starts; k++) run_start(&st[k], m, nn, tol);
-  }
+  starts_job job = {.p = p, .s = s, .st = st, .n_starts = n_starts, .m = m, .nn = nn,
+                    .run = run, .tol = tol, .start_threads = team > 1 ? 1 : s->threads};
+  /* NLopt's random numbers (ISRES) run on from one start to the next: those stay here */
+  status = p->map && s->algorithm != LHD_OPT_ISRES ? run_starts_mapped(&job, team)
+                                                   : run_starts_here(&job, team);
   /* the best result; starts in start order, so that ties go to the earlier start as when they
    * run one after another */
   lhd_opt_point incumbent;
@@ -432,7 +528,9 @@ int lhd_opt_minimize(const lhd_opt_problem *p, const lhd_opt_settings *s, int ob
     incumbent.nlopt_code = NLOPT_FORCED_STOP;
     incumbent.interrupted = 1;
   }
-  for (size_t k = 0; p->close_start && k < opened; k++) p->close_start(p->ctx, st[k].rs.ctx);
+  /* a context not opened (out of memory) is NULL */
+  for (size_t k = 0; p->close_start && k < n_starts; k++)
+    if (st[k].rs.ctx) p->close_start(p->ctx, st[k].rs.ctx);
   if (!status) {
     incumbent.evaluations = evaluations;
     *best = incumbent;

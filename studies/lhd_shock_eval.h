@@ -21,8 +21,10 @@
  *    lhd_iso2631_5_daily_dose), Sd = m_z Dzd for the default person (lhd_iso2631_5_assess);
  *  - end-stop impacts per day: each run's count over its duration times its share of the
  *    hours, summed; per end-stop and per end_stop_impacts constraint (its connections and axis).
- * Over the operators each metric is the worst (largest). Runs are independent and spread over
- * OpenMP threads; the aggregation is serial, so results do not depend on the thread count.
+ * Over the operators each metric is the worst (largest). Runs are independent tasks of
+ * lhd_parallel_map (lhd_parallel.h): spread over OpenMP threads, and over the ranks of an MPI
+ * job; the aggregation is serial, in a fixed order, so results do not depend on the thread or
+ * rank count.
  */
 #ifndef LHD_SHOCK_EVAL_H
 #define LHD_SHOCK_EVAL_H
@@ -88,8 +90,9 @@ typedef struct {
 /* Simulate n designs x[d] (physical values of the problem's variables; x[d] NULL: the
  * baseline) and aggregate each into out[d]. A design whose runs fail has out[d].status set
  * and the others go on. control: threads (0 = the OpenMP default) and the stop flag (a
- * stopped run fails with LHD_EINTERRUPTED); progress is not used.
- * Errors: LHD_EINVAL (NULL arguments, no section), LHD_ENOMEM. */
+ * stopped run fails with LHD_EINTERRUPTED; under MPI, rank 0's); progress is not used.
+ * Collective under MPI: every rank calls it with the same arguments and gets every result.
+ * Errors: LHD_EINVAL (NULL arguments, no section), LHD_ENOMEM, LHD_EIO (MPI). */
 int lhd_shock_evaluate(const lhd_study *study, const lhd_time_domain *td,
                        const lhd_design_problem *problem, const double *const *x, size_t n,
                        const lhd_run_control *control, lhd_shock_metrics *out);

@@ -9,6 +9,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "lhd_parallel.h"
+
 typedef struct {
   const lhd_design_problem *problem; /* the study's problem with the run's thread count */
   const lhd_opt_settings *settings;
@@ -24,6 +26,9 @@ typedef struct {
   size_t searched[LHD_OPT_MAX_CONSTRAINTS]; /* the problem's constraints the search sees (those
                                         with a frequency-domain estimate), in order */
   size_t n_searched;
+  size_t rows_max;                   /* history rows one start's record holds */
+  volatile sig_atomic_t agreed_stop; /* under MPI, the optimizer's stop flag: rank 0's, agreed
+                                        after every map so that every rank takes one path */
 } run_context;
 
 /* The evaluations of one start (lhd_opt_problem.open_start): only this start's thread touches
@@ -73,6 +78,100 @@ static void close_start(void *ctx, void *start_ctx) {
   if (part->out_of_memory) rc->out_of_memory = 1;
   free(part->rows);
   free(part);
+}
+
+/* ---- the starts shared between the ranks of an MPI job (docs/mpi.md) */
+
+/* A start's record: its row count and out-of-memory flag, then rc->rows_max rows of the
+ * variables, the evaluation's bytes and the reason text (the same binary reads them). */
+#define EVAL_VALUES ((sizeof(lhd_design_eval) + sizeof(double) - 1) / sizeof(double))
+#define REASON_VALUES (LHD_DIAG_TEXT_MAX / sizeof(double))
+
+static size_t row_values(const run_context *rc) {
+  return rc->problem->n_vars + EVAL_VALUES + REASON_VALUES;
+}
+
+/* Rows a start evaluates at most: NLopt's budget (lhd_opt_settings.max_evaluations, a
+ * gradient step counted as its 2n + 1 finite-difference evaluations) rounded up by a step,
+ * plus the epigraph's first point and the final re-evaluation. */
+static size_t start_rows_max(const run_context *rc) {
+  return rc->settings->max_evaluations + 2 * rc->problem->n_vars + 3;
+}
+
+static int save_start(void *ctx, const void *start_ctx, double *values) {
+  const run_context *rc = ctx;
+  start_part *part = (start_part *)start_ctx;
+  size_t n = rc->problem->n_vars, stride = row_values(rc);
+  int status = part->n_rows <= rc->rows_max ? LHD_OK : LHD_ERANGE;
+  values[0] = (double)part->n_rows;
+  values[1] = part->out_of_memory;
+  for (size_t i = 0; i < part->n_rows; i++) {
+    const lhd_optimize_history_row *row = &part->rows[i];
+    double *v = values + 2 + i * stride;
+    if (!status) {
+      memcpy(v, row->x, n * sizeof *v);
+      memcpy(v + n, &row->eval, sizeof row->eval);
+      if (row->reason) snprintf((char *)(v + n + EVAL_VALUES), LHD_DIAG_TEXT_MAX, "%s",
+                                row->reason);
+    }
+    free(row->reason);
+  }
+  free(part->rows);
+  free(part);
+  return status;
+}
+
+static void *load_start(void *ctx, size_t run, const double *values) {
+  run_context *rc = ctx;
+  start_part *part = open_start(ctx, run, 0);
+  size_t n = rc->problem->n_vars, stride = row_values(rc), n_rows = (size_t)values[0];
+  if (!part || !(part->rows = calloc(n_rows ? n_rows : 1, sizeof *part->rows))) {
+    free(part);
+    return NULL;
+  }
+  part->n_rows = part->cap = n_rows;
+  part->out_of_memory = values[1] != 0;
+  for (size_t i = 0; i < n_rows; i++) {
+    lhd_optimize_history_row *row = &part->rows[i];
+    const double *v = values + 2 + i * stride;
+    row->run = run;
+    memcpy(row->x, v, n * sizeof *v);
+    memcpy(&row->eval, v + n, sizeof row->eval);
+    if (!row->eval.status) continue;
+    const char *text = (const char *)(v + n + EVAL_VALUES);
+    if ((row->reason = malloc(strlen(text) + 1))) strcpy(row->reason, text);
+    else part->out_of_memory = 1;
+  }
+  return part;
+}
+
+/* Rank 0's stop flag on every rank (collective under MPI; the flag itself without). */
+static int stop_requested(const lhd_run_control *control) {
+  int stop = control->stop && *control->stop;
+  return lhd_parallel_size() > 1 ? lhd_parallel_agree(stop) : stop;
+}
+
+/* A map of the optimizer's tasks (lhd_opt_map_fn) through lhd_parallel_map. */
+typedef struct {
+  lhd_opt_task_fn task;
+  void *job;
+} opt_tasks;
+
+static int run_opt_task(void *user, size_t k, double *values, lhd_diag *why) {
+  (void)why;
+  const opt_tasks *t = user;
+  return t->task(t->job, k, values);
+}
+
+static int parallel_map(void *user, size_t n, size_t n_values, int threads, lhd_opt_task_fn task,
+                        void *job, int *status, double *values) {
+  run_context *rc = user;
+  opt_tasks t = {task, job};
+  lhd_parallel_map_spec spec = {.n = n, .n_values = n_values, .threads = threads,
+                                .task = run_opt_task, .user = &t, .stop = rc->control->stop};
+  int result = lhd_parallel_map(&spec, status, values, NULL);
+  rc->agreed_stop = stop_requested(rc->control);
+  return result;
 }
 
 static double now_s(void) {
@@ -296,8 +395,7 @@ static int polish(const lhd_study *study, const lhd_optimization *opt,
   r->polish_start_td = cur->td;
   double step = td->polish_step, tol = settings->feasibility_tol;
   while (!status && step >= td->polish_min_step &&
-         r->polish_evaluations < td->polish_max_evaluations &&
-         !(control->stop && *control->stop)) {
+         r->polish_evaluations < td->polish_max_evaluations && !stop_requested(control)) {
     size_t m = 0; /* the neighbours to simulate, in poll order */
     for (size_t k = 0; k < 2 * n; k++) {
       candidate *c = &trial[m];
@@ -438,6 +536,15 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
   lhd_design_to_scaled(p, upper, search.upper);
   lhd_design_to_scaled(p, out->baseline.x, search.start);
   settings.stop = options->control.stop;
+  if (lhd_parallel_size() > 1) { /* the starts are the ranks' tasks */
+    rc.rows_max = start_rows_max(&rc);
+    search.map = parallel_map;
+    search.map_user = &rc;
+    search.start_values = 2 + rc.rows_max * row_values(&rc);
+    search.save_start = save_start;
+    search.load_start = load_start;
+    settings.stop = &rc.agreed_stop;
+  }
   settings.record = record;
   settings.record_user = &rc;
   settings.threads = options->control.threads;
@@ -462,7 +569,7 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
     goto fail;
   }
   out->elapsed_s = now_s() - rc.started_s;
-  out->interrupted = options->control.stop && *options->control.stop;
+  out->interrupted = stop_requested(&options->control);
   status = evaluate_front(p, tol, pts, n_pts, out, diag);
   free(pts);
   if (status) goto fail;
@@ -472,7 +579,7 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
     goto fail;
   }
   /* a stop during the time domain leaves its designs marked LHD_EINTERRUPTED */
-  out->interrupted = options->control.stop && *options->control.stop;
+  out->interrupted = stop_requested(&options->control);
   return LHD_OK;
 fail:
   lhd_optimize_run_result_free(out);

@@ -132,15 +132,20 @@ static int map_mpi(const lhd_parallel_map_spec *s, int *status, double *values, 
   if (MPI_Iallreduce(&team, &widest, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &rq) != MPI_SUCCESS ||
       wait_quietly(&rq))
     return LHD_EIO;
-  size_t size = (size_t)g_size, rank = (size_t)g_rank;
-  size_t per_rank = (size_t)widest * TASKS_PER_THREAD, batch = per_rank * size, n_todo = 0;
+  size_t size = (size_t)g_size, rank = (size_t)g_rank, n_todo = 0;
+  for (size_t k = 0; k < s->n; k++) n_todo += !s->skip || !s->skip[k];
+  /* no longer a batch than the tasks need: records can be large (optimize's starts carry
+     their history) and every rank receives the whole batch */
+  size_t per_rank = (size_t)widest * TASKS_PER_THREAD, fair = (n_todo + size - 1) / size;
+  if (fair < per_rank) per_rank = fair ? fair : 1;
+  size_t batch = per_rank * size, queued = 0;
   size_t *todo = malloc((s->n ? s->n : 1) * sizeof *todo);
   unsigned char *mine = calloc(per_rank, lay.bytes), *all = calloc(batch, lay.bytes);
   /* every rank takes the same batches: a failure on one rank only is noted and agreed at the
      end, never a reason to leave the loop alone */
   int out_of_memory = lhd_parallel_any(!todo || !mine || !all), stopped = 0, io_failed = 0;
   for (size_t k = 0; k < s->n && !out_of_memory; k++)
-    if (!s->skip || !s->skip[k]) todo[n_todo++] = k;
+    if (!s->skip || !s->skip[k]) todo[queued++] = k;
   for (size_t first = 0; first < n_todo && !out_of_memory && !io_failed; first += batch) {
     if ((stopped = lhd_parallel_agree(s->stop && *s->stop))) break;
     /* this rank's share of the batch: positions first + rank + j * size */

@@ -2,13 +2,13 @@
 #include "lhd_shock_eval.h"
 
 #include <math.h>
-#include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "lhd_iso2631_5.h"
 #include "lhd_operator.h"
+#include "lhd_parallel.h"
 #include "lhd_simulate_run.h"
 #include "lhd_wbv.h"
 
@@ -23,6 +23,43 @@ typedef struct {
   size_t stop_impacts[LHD_SHOCK_STOPS_MAX];
   double mz_mpa_per_m_s2;                /* Sd / Dzd of the default person */
 } run_outcome;
+
+/* A run's outcome as a record of lhd_parallel_map (its status and reason travel beside). */
+#define OUTCOME_VALUES (12 + 2 + LHD_SHOCK_STOPS_MAX)
+
+static void outcome_to_record(const run_outcome *o, double *v) {
+  v[0] = o->duration_s;
+  for (int a = 0; a < 3; a++) {
+    v[1 + a] = o->aw_m_s2[a];
+    v[4 + a] = o->vdv_m_s175[a];
+    v[7 + a] = o->mtvv_m_s2[a];
+  }
+  v[10] = o->dz_m_s2;
+  v[11] = o->dose_s;
+  v[12] = o->mz_mpa_per_m_s2;
+  v[13] = (double)o->impacts;
+  for (size_t e = 0; e < LHD_SHOCK_STOPS_MAX; e++) v[14 + e] = (double)o->stop_impacts[e];
+}
+
+static void outcome_of_record(const double *v, int status, const char *reason, run_outcome *o) {
+  memset(o, 0, sizeof *o);
+  o->status = status;
+  if (status) {
+    lhd_diag_set(&o->reason, "%s", reason ? reason : "");
+    return;
+  }
+  o->duration_s = v[0];
+  for (int a = 0; a < 3; a++) {
+    o->aw_m_s2[a] = v[1 + a];
+    o->vdv_m_s175[a] = v[4 + a];
+    o->mtvv_m_s2[a] = v[7 + a];
+  }
+  o->dz_m_s2 = v[10];
+  o->dose_s = v[11];
+  o->mz_mpa_per_m_s2 = v[12];
+  o->impacts = (size_t)v[13];
+  for (size_t e = 0; e < LHD_SHOCK_STOPS_MAX; e++) o->stop_impacts[e] = (size_t)v[14 + e];
+}
 
 /* The vehicle of one run: design x applied, the operator of kg seated (0: as written), the
  * scenario's overrides applied. */
@@ -153,6 +190,69 @@ static void worst_of(const lhd_shock_metrics *e, size_t j, lhd_shock_metrics *ou
   out->runs += e->runs;
 }
 
+/* The runs of lhd_shock_evaluate: run i is design i / per_design, operator (i % per_design) /
+ * per_op, scenario and seed i % per_op. */
+typedef struct {
+  const lhd_study *study;
+  const lhd_time_domain *td;
+  const lhd_design_problem *p;
+  const double *const *x;
+  lhd_scenario **scenarios;  /* [design] its scenarios, NULL: the ensemble's own */
+  const int *scenario_status; /* [design] nonzero: its runs are skipped */
+  size_t per_design, per_op;
+  const volatile sig_atomic_t *stop;
+} run_job;
+
+static int run_task(void *user, size_t i, double *values, lhd_diag *why) {
+  const run_job *job = user;
+  const lhd_design_problem *p = job->p;
+  const lhd_operator_population *pop = &p->ensemble->operators;
+  const lhd_time_domain *td = job->td;
+  size_t d = i / job->per_design, j = (i % job->per_design) / job->per_op, r = i % job->per_op;
+  const lhd_scenario *sc = job->scenarios[d] ? job->scenarios[d] : p->ensemble->scenarios;
+  double kg = pop->n ? pop->operators[j].mass_kg : 0.0;
+  run_outcome o;
+  simulate_one(job->study, td, p, job->x[d], kg, sc, td->scenarios[r / td->n_seeds],
+               td->seeds[r % td->n_seeds], job->stop, &o);
+  outcome_to_record(&o, values);
+  if (o.status) *why = o.reason;
+  return o.status;
+}
+
+/* Every run's outcome into o[n_runs] (through lhd_parallel_map: shared among the ranks of an
+ * MPI job, over `threads` OpenMP threads in each); a run the stop flag left out fails with
+ * LHD_EINTERRUPTED. Errors: LHD_ENOMEM, LHD_EIO (MPI). */
+static int map_runs(const run_job *job, size_t n_runs, int threads, run_outcome *o) {
+  size_t alloc = n_runs ? n_runs : 1;
+  unsigned char *skip = calloc(alloc, 1);
+  int *status = malloc(alloc * sizeof *status);
+  double *values = calloc(alloc * OUTCOME_VALUES, sizeof *values);
+  char **reason = calloc(alloc, sizeof *reason);
+  int result = skip && status && values && reason ? LHD_OK : LHD_ENOMEM;
+  for (size_t i = 0; !result && i < n_runs; i++) {
+    skip[i] = job->scenario_status[i / job->per_design] != 0;
+    status[i] = LHD_EINTERRUPTED;
+  }
+  lhd_parallel_map_spec spec = {.n = n_runs, .n_values = OUTCOME_VALUES, .skip = skip,
+                                .threads = threads, .task = run_task, .user = (void *)job,
+                                .stop = job->stop};
+  if (!result) result = lhd_parallel_map(&spec, status, values, reason);
+  if (result == LHD_EINTERRUPTED) result = LHD_OK; /* its runs are marked */
+  for (size_t i = 0; !result && i < n_runs; i++)
+    if (!skip[i]) outcome_of_record(values + i * OUTCOME_VALUES, status[i], reason[i], &o[i]);
+  for (size_t i = 0; reason && i < n_runs; i++) free(reason[i]);
+  free(skip);
+  free(status);
+  free(values);
+  free(reason);
+  return result;
+}
+
+static void free_scenarios(lhd_scenario **scenarios, size_t n) {
+  for (size_t d = 0; d < n; d++) free(scenarios[d]);
+  free(scenarios);
+}
+
 int lhd_shock_evaluate(const lhd_study *study, const lhd_time_domain *td,
                        const lhd_design_problem *p, const double *const *x, size_t n,
                        const lhd_run_control *control, lhd_shock_metrics *out) {
@@ -173,16 +273,14 @@ int lhd_shock_evaluate(const lhd_study *study, const lhd_time_domain *td,
   /* each design's scenarios with its study-level parameters (NULL: the ensemble's own) */
   for (size_t d = 0; d < n; d++)
     scenario_status[d] = lhd_design_apply_ensemble(p, x[d], &scenarios[d]);
-  int team = control && control->threads > 0 ? control->threads : omp_get_max_threads();
-  const volatile sig_atomic_t *stop = control ? control->stop : NULL;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(team)
-  for (size_t i = 0; i < n_runs; i++) {
-    size_t d = i / per_design, j = (i % per_design) / per_op, r = i % per_op;
-    if (scenario_status[d]) continue;
-    const lhd_scenario *sc = scenarios[d] ? scenarios[d] : p->ensemble->scenarios;
-    double kg = pop->n ? pop->operators[j].mass_kg : 0.0;
-    simulate_one(study, td, p, x[d], kg, sc, td->scenarios[r / td->n_seeds],
-                 td->seeds[r % td->n_seeds], stop, &o[i]);
+  run_job job = {study, td, p, x, scenarios, scenario_status, per_design, per_op,
+                 control ? control->stop : NULL};
+  int mapped = map_runs(&job, n_runs, control ? control->threads : 0, o);
+  if (mapped) {
+    free_scenarios(scenarios, n);
+    free(scenario_status);
+    free(o);
+    return mapped;
   }
   for (size_t d = 0; d < n; d++) {
     lhd_shock_metrics *m = &out[d];
@@ -218,8 +316,7 @@ int lhd_shock_evaluate(const lhd_study *study, const lhd_time_domain *td,
     }
     m->runs = per_design; /* simulated, whether they succeeded or not */
   }
-  for (size_t d = 0; d < n; d++) free(scenarios[d]);
-  free(scenarios);
+  free_scenarios(scenarios, n);
   free(scenario_status);
   free(o);
   return LHD_OK;

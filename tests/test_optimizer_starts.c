@@ -14,11 +14,14 @@
 #include <stdarg.h>
 #include <stdatomic.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <string.h>
 
 #include <cmocka.h>
 #include <pthread.h>
+#include <sys/wait.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "lhd_error.h"
 #include "lhd_optimizer.h"
@@ -285,6 +288,172 @@ static void test_concurrent_starts_stop(void **state) {
   }
 }
 
+/* ---- the starts as the tasks of a map (lhd_opt_problem.map), as under MPI: each task runs in
+ * a child process of its own and only its record comes back, through a pipe, so that what the
+ * record does not carry is lost; the result and the history must be the serial run's. */
+
+static size_t record_rows;   /* rows a start's record holds */
+static size_t stop_at;       /* the map leaves out the tasks from this one on */
+static size_t loaded;        /* start contexts made from a record, in this process */
+
+#define ROW_VALUES (sizeof(row) / sizeof(double))
+
+static int save_part(void *ctx, const void *start_ctx, double *values) {
+  (void)ctx;
+  history *part = (history *)start_ctx;
+  int status = part->n <= record_rows ? LHD_OK : LHD_ERANGE;
+  values[0] = (double)part->n;
+  if (!status && part->n) memcpy(values + 1, part->rows, part->n * sizeof *part->rows);
+  free(part->rows);
+  free(part);
+  return status;
+}
+
+static void *load_part(void *ctx, size_t run, const double *values) {
+  history *part = open_part(ctx, run, 0);
+  assert_non_null(part);
+  part->n = part->cap = (size_t)values[0];
+  part->rows = calloc(part->n + 1, sizeof *part->rows);
+  assert_non_null(part->rows);
+  memcpy(part->rows, values + 1, part->n * sizeof *part->rows);
+  loaded++;
+  return part;
+}
+
+static void transfer(int fd, void *data, size_t bytes, int out) {
+  for (char *p = data; bytes;) {
+    ssize_t done = out ? write(fd, p, bytes) : read(fd, p, bytes);
+    if (done <= 0) {
+      if (out) _exit(2);
+      fail_msg("the child's record was cut short");
+    }
+    p += done;
+    bytes -= (size_t)done;
+  }
+}
+
+static int forked_map(void *user, size_t n, size_t n_values, int threads, lhd_opt_task_fn task,
+                      void *job, int *status, double *values) {
+  (void)user, (void)threads;
+  for (size_t k = 0; k < n; k++) {
+    if (k >= stop_at) return LHD_EINTERRUPTED;
+    double *v = values + k * n_values;
+    int fd[2];
+    assert_int_equal(pipe(fd), 0);
+    pid_t child = fork();
+    assert_true(child >= 0);
+    if (child == 0) {
+      close(fd[0]);
+      int st = task(job, k, v);
+      transfer(fd[1], &st, sizeof st, 1);
+      transfer(fd[1], v, n_values * sizeof *v, 1);
+      _exit(0);
+    }
+    close(fd[1]);
+    transfer(fd[0], &status[k], sizeof *status, 0);
+    transfer(fd[0], v, n_values * sizeof *v, 0);
+    close(fd[0]);
+    int how;
+    assert_int_equal(waitpid(child, &how, 0), child);
+    assert_true(WIFEXITED(how) && WEXITSTATUS(how) == 0);
+  }
+  return LHD_OK;
+}
+
+static lhd_opt_problem mapped_problem(history *h, int analytic, size_t rows) {
+  lhd_opt_problem p = problem(h, 1, analytic);
+  p.map = forked_map;
+  p.save_start = save_part;
+  p.load_start = load_part;
+  p.start_values = 1 + rows * ROW_VALUES;
+  record_rows = rows;
+  loaded = 0;
+  return p;
+}
+
+/* Every start's record back from its process: the serial run's point and history; with
+ * records too short for some starts' rows, those run again here, with the same results; a
+ * map stopped after the first start gives the first start's result alone. */
+static void map_case(enum lhd_opt_algorithm algorithm, int analytic) {
+  lhd_opt_settings s;
+  lhd_opt_settings_default(&s);
+  s.algorithm = algorithm;
+  s.starts = 6;
+  s.seed = 7;
+  s.threads = 1;
+  s.record = record_run;
+  history serial = {0};
+  s.record_user = &serial;
+  lhd_opt_problem p = problem(&serial, 0, analytic);
+  lhd_opt_point ref;
+  assert_int_equal(lhd_opt_minimize(&p, &s, 0, NAN, 4, &ref), LHD_OK);
+  lhd_opt_settings c = s;
+  c.record = count_records;
+  size_t fits[2] = {serial.n, serial.n / s.starts}; /* every start's rows; the mean */
+  for (int i = 0; i < 2; i++) {
+    history whole = {0};
+    stop_at = SIZE_MAX;
+    lhd_opt_problem q = mapped_problem(&whole, analytic, fits[i]);
+    lhd_opt_point best;
+    assert_int_equal(lhd_opt_minimize(&q, &c, 0, NAN, 4, &best), LHD_OK);
+    assert_same_point(&best, &ref);
+    assert_same_history(&whole, &serial);
+    if (i == 0) assert_int_equal(loaded, s.starts);
+    else assert_true(loaded > 0 && loaded < s.starts); /* some starts ran again here */
+    free(whole.rows);
+  }
+  history alone = {0}, whole = {0};
+  lhd_opt_settings one = s;
+  one.starts = 1;
+  one.record_user = &alone;
+  lhd_opt_problem p1 = problem(&alone, 0, analytic);
+  lhd_opt_point first, best;
+  assert_int_equal(lhd_opt_minimize(&p1, &one, 0, NAN, 4, &first), LHD_OK);
+  stop_at = 1;
+  lhd_opt_problem q = mapped_problem(&whole, analytic, serial.n);
+  assert_int_equal(lhd_opt_minimize(&q, &c, 0, NAN, 4, &best), LHD_OK);
+  assert_same_point(&best, &first);
+  assert_same_history(&whole, &alone);
+  free(alone.rows);
+  free(whole.rows);
+  free(serial.rows);
+}
+
+static void test_mapped_starts(void **state) {
+  (void)state;
+  map_case(LHD_OPT_SLSQP, 0);
+  map_case(LHD_OPT_SLSQP, 1);
+  map_case(LHD_OPT_COBYLA, 0);
+}
+
+/* The Pareto sweep with every sub-optimization through the map: the serial front and history. */
+static void test_mapped_pareto(void **state) {
+  (void)state;
+  lhd_opt_settings s;
+  lhd_opt_settings_default(&s);
+  s.starts = 4;
+  s.threads = 1;
+  s.record = record_run;
+  history serial = {0}, whole = {0};
+  s.record_user = &serial;
+  lhd_opt_problem p = problem(&serial, 0, 1);
+  lhd_opt_point *ref = NULL, *pts = NULL;
+  size_t n_ref = 0, n = 0;
+  assert_int_equal(lhd_opt_pareto(&p, &s, 6, &ref, &n_ref), LHD_OK);
+  lhd_opt_settings c = s;
+  c.record = count_records;
+  stop_at = SIZE_MAX;
+  lhd_opt_problem q = mapped_problem(&whole, 1, serial.n);
+  assert_int_equal(lhd_opt_pareto(&q, &c, 6, &pts, &n), LHD_OK);
+  assert_int_equal(n, n_ref);
+  for (size_t i = 0; i < n; i++) assert_same_point(&pts[i], &ref[i]);
+  assert_same_history(&whole, &serial);
+  free(pts);
+  free(ref);
+  free(whole.rows);
+  free(serial.rows);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_concurrent_starts_slsqp),
@@ -292,6 +461,8 @@ int main(void) {
       cmocka_unit_test(test_concurrent_starts_mma_cobyla),
       cmocka_unit_test(test_concurrent_starts_pareto),
       cmocka_unit_test(test_concurrent_starts_stop),
+      cmocka_unit_test(test_mapped_starts),
+      cmocka_unit_test(test_mapped_pareto),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -16,6 +16,7 @@
 #include "lhd_optimization_file.h"
 #include "lhd_optimize_run.h"
 #include "lhd_output_dir.h"
+#include "lhd_parallel.h"
 #include "lhd_table.h"
 #include "lhd_vehicle_yaml.h"
 
@@ -717,9 +718,12 @@ int lhd_cmd_optimize(int argc, char **argv) {
     out_dir = default_out;
   }
 
+  /* under MPI every rank runs the search and its share of the evaluations (docs/mpi.md);
+     rank 0 alone shows progress and writes the files */
+  int root = lhd_parallel_rank() == 0;
   cli_progress progress;
   lhd_optimize_run_options options = {
-      .control = {.threads = (int)args.threads, .progress = show_progress,
+      .control = {.threads = (int)args.threads, .progress = root ? show_progress : NULL,
                   .progress_user = &progress, .stop = &interrupted},
       .override_seed = args.seed >= 0, .seed = (unsigned long)(args.seed >= 0 ? args.seed : 0)};
   lhd_optimize_run_result run;
@@ -735,6 +739,10 @@ int lhd_cmd_optimize(int argc, char **argv) {
   int exit_code = LHD_EXIT_FAILURE;
   if (status) {
     cli_error("optimize: %s", lhd_diag_text(&message, status));
+    goto done;
+  }
+  if (!root) { /* the result is rank 0's to write and its exit status the job's */
+    exit_code = LHD_EXIT_OK;
     goto done;
   }
   report_failures(&run);

@@ -20,7 +20,7 @@ static const command commands[] = {
     {"response", lhd_cmd_response, "weighted seat vibration and A(8) over a study's ensemble", 0},
     {"simulate", lhd_cmd_simulate,
      "time-domain run (CVODE): rough road, bucket impacts, end-stops", 0},
-    {"optimize", lhd_cmd_optimize, "NLopt search of seat, cab-mount and suspension parameters", 0},
+    {"optimize", lhd_cmd_optimize, "NLopt search of seat, cab-mount and suspension parameters", 1},
     {"doe", lhd_cmd_doe, "design of experiments over the design variables, resumable", 1},
     {"sensitivity", lhd_cmd_sensitivity,
      "OAT sweeps, Morris effects and Sobol indices, resumable", 1},
