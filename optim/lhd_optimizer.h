@@ -99,7 +99,7 @@ typedef struct {
   lhd_opt_map_fn map;
   void *map_user;
   size_t start_values;
-  int (*save_start)(void *ctx, const void *start_ctx, double *values);
+  int (*save_start)(void *ctx, void *start_ctx, double *values);
   void *(*load_start)(void *ctx, size_t run, const double *values);
 } lhd_opt_problem;
 

@@ -358,7 +358,6 @@ static int start_team(const lhd_opt_problem *p, const lhd_opt_settings *s) {
 /* The starts of one lhd_opt_minimize and what they share. */
 typedef struct {
   const lhd_opt_problem *p;
-  const lhd_opt_settings *s;
   start_state *st;
   size_t n_starts, m, nn, run;
   const double *tol;
@@ -500,7 +499,7 @@ int lhd_opt_minimize(const lhd_opt_problem *p, const lhd_opt_settings *s, int ob
   }
   double tol[LHD_OPT_MAX_CONSTRAINTS + 2 * LHD_OPT_MAX_COMPONENTS + 1];
   for (size_t j = 0; j < m; j++) tol[j] = 1e-9;
-  starts_job job = {.p = p, .s = s, .st = st, .n_starts = n_starts, .m = m, .nn = nn,
+  starts_job job = {.p = p, .st = st, .n_starts = n_starts, .m = m, .nn = nn,
                     .run = run, .tol = tol, .start_threads = team > 1 ? 1 : s->threads};
   /* NLopt's random numbers (ISRES) run on from one start to the next: those stay here */
   status = p->map && s->algorithm != LHD_OPT_ISRES ? run_starts_mapped(&job, team)

@@ -128,7 +128,10 @@ int lhd_optimize_fd_feasible(const lhd_design_problem *p, const lhd_design_eval 
 /* Run the optimization `opt` of `study` (opt loaded for this study: its problem refers to the
  * study's vehicle and ensemble). options may be NULL (default threads, no progress, no stop,
  * the study's seed). The result does not depend on the thread count. An interrupted run is a
- * success with out->interrupted set.
+ * success with out->interrupted set. In an MPI job of several ranks (lhd_parallel.h) it is
+ * collective: every rank calls it with the same arguments and gets the same result, the
+ * multi-starts and the time-domain runs shared among the ranks, the stop flag rank 0's
+ * (docs/mpi.md).
  * Errors: LHD_EINVAL (NULL arguments, opt not of this study), LHD_ENOMEM, the baseline's
  * evaluation status (diag: "the baseline design cannot be evaluated: scenario S: ..."),
  * LHD_ERANGE (an objective is not positive at the baseline, so it cannot be scaled),

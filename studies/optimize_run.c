@@ -98,9 +98,9 @@ static size_t start_rows_max(const run_context *rc) {
   return rc->settings->max_evaluations + 2 * rc->problem->n_vars + 3;
 }
 
-static int save_start(void *ctx, const void *start_ctx, double *values) {
+static int save_start(void *ctx, void *start_ctx, double *values) {
   const run_context *rc = ctx;
-  start_part *part = (start_part *)start_ctx;
+  start_part *part = start_ctx;
   size_t n = rc->problem->n_vars, stride = row_values(rc);
   int status = part->n_rows <= rc->rows_max ? LHD_OK : LHD_ERANGE;
   values[0] = (double)part->n_rows;

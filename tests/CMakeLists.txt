@@ -30,8 +30,8 @@ foreach(script ${LHD_CLI_TESTS})
 endforeach()
 
 # Under MPI (docs/mpi.md): the distributed map's unit test on two ranks, and the CLI's doe,
-# sensitivity and calibrate under mpirun against their serial runs. Two ranks on any machine
-# (--oversubscribe); root, as in CI, needs Open MPI's consent.
+# sensitivity, calibrate and optimize under mpirun against their serial runs. Two ranks on any
+# machine (--oversubscribe); root, as in CI, needs Open MPI's consent.
 if(LHD_HAVE_MPI)
   set(LHD_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   if(LHD_SANITIZE)

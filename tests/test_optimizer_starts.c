@@ -298,9 +298,9 @@ static size_t loaded;        /* start contexts made from a record, in this proce
 
 #define ROW_VALUES (sizeof(row) / sizeof(double))
 
-static int save_part(void *ctx, const void *start_ctx, double *values) {
+static int save_part(void *ctx, void *start_ctx, double *values) {
   (void)ctx;
-  history *part = (history *)start_ctx;
+  history *part = start_ctx;
   int status = part->n <= record_rows ? LHD_OK : LHD_ERANGE;
   values[0] = (double)part->n;
   if (!status && part->n) memcpy(values + 1, part->rows, part->n * sizeof *part->rows);

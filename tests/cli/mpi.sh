@@ -1,8 +1,8 @@
-# End-to-end under MPI (docs/mpi.md): `mpirun -n 2` of doe, sensitivity and calibrate writes
-# the same folders as the serial runs with 1 and 2 threads (byte for byte; the journal holds the
-# same lines, in the order they finished); a killed mpirun resumes to the same files; a bad input
-# fails with one message, exit 1, no files and no hang. Registered only when MPI was found; the
-# fourth argument is the launcher.
+# End-to-end under MPI (docs/mpi.md): `mpirun -n 2` of doe, sensitivity, calibrate and optimize
+# writes the same folders as the serial runs with 1 and 2 threads (byte for byte; the journal
+# holds the same lines, in the order they finished); a killed mpirun resumes to the same files;
+# a bad input fails with one message, exit 1, no files and no hang. Registered only when MPI was
+# found; the fourth argument is the launcher.
 source "$(dirname "$0")/lib.bash" "$@"
 MPIEXEC=$4
 # root in CI needs Open MPI's consent; two ranks on any machine
@@ -44,6 +44,50 @@ expect_status 0 -- timeout 300 "$MPIEXEC" -n 5 --oversubscribe "$LHDOPT" doe doe
   --out "$WORK/doe-mpi-5" --threads 1
 expect_same_folder "$WORK/doe-mpi-5" "$WORK/doe-1"
 
+# optimize: its multi-starts and time-domain runs are the ranks' tasks, the Pareto sweep runs
+# on rank 0; the same folder as the serial runs (summary.json but for its wall-clock times)
+cat > "$WORK/opt.yaml" <<Y
+name: opt-seat
+vehicle: $SRC/studies/vehicles/r1700g.yaml
+ensemble:
+  scenarios:
+    - {name: haul_loaded, load_case: loaded_tramming, road: C, speed_kmh: 10, hours: 4}
+    - {name: return_empty, load_case: empty, road: C, speed_kmh: 14, hours: 3}
+design:
+  - {param: seat.kz, lower: 5000, upper: 60000}
+  - {param: seat.cz, lower: 200, upper: 5000}
+  - {param: seat.kx, lower: 4000, upper: 200000}
+objectives: [a8, {metric: travel, connection: seat, direction: x, sigma: 3}]
+constraints:
+  - {name: seat_travel, type: travel, connection: seat, direction: z, sigma: 3,
+     fraction_of_stroke: 0.5}
+optimizer: {algorithm: slsqp, starts: 3, seed: 1, max_evaluations: 100, pareto_points: 4}
+time_domain: {scenarios: [haul_loaded], duration: 1, verify: pareto, polish: {max_evaluations: 2}}
+Y
+# expect_same_optimize DIR EXPECTED
+expect_same_optimize() {
+  if diff -r -x summary.json "$2" "$1" >"$WORK/diff" &&
+     diff <(grep -v '"elapsed_s"' "$2/summary.json") <(grep -v '"elapsed_s"' "$1/summary.json") \
+       >>"$WORK/diff"; then
+    PASSES=$((PASSES + 1))
+  else
+    echo "FAIL: $1 differs from $2"; head -10 "$WORK/diff"; FAILS=$((FAILS + 1))
+  fi
+}
+expect_status 0 -- "$LHDOPT" optimize "$WORK/opt.yaml" --out "$WORK/opt-1" --threads 1
+expect_status 0 -- "$LHDOPT" optimize "$WORK/opt.yaml" --out "$WORK/opt-2" --threads 2
+expect_same_optimize "$WORK/opt-2" "$WORK/opt-1"
+expect_status 0 -- "${MPIRUN[@]}" "$LHDOPT" optimize "$WORK/opt.yaml" --out "$WORK/opt-mpi"
+expect_count "$WORK/out" "study opt-seat, vehicle r1700g:" 1
+expect_same_optimize "$WORK/opt-mpi" "$WORK/opt-1"
+# more ranks than starts
+expect_status 0 -- timeout 300 "$MPIEXEC" -n 3 --oversubscribe "$LHDOPT" optimize "$WORK/opt.yaml" \
+  --out "$WORK/opt-mpi-3"
+expect_same_optimize "$WORK/opt-mpi-3" "$WORK/opt-1"
+for f in pareto.csv history.csv best.csv best-vehicle.yaml polished.csv polished-vehicle.yaml; do
+  [ -s "$WORK/opt-mpi/$f" ] && PASSES=$((PASSES + 1)) || { echo "FAIL: no $f"; FAILS=$((FAILS + 1)); }
+done
+
 # a larger plan: the job killed mid-run (SIGTERM to mpirun, which ends its ranks), then resumed
 # under mpirun: identical to an uninterrupted serial run
 sed 's/points: 24/points: 1500/; s/name: doe-seat/name: doe-big/' "$SRC/studies/doe-seat.yaml" > "$WORK/big.yaml"
@@ -70,7 +114,7 @@ expect_same_folder "$WORK/resumed" "$WORK/full"
 
 # bad input: every rank reads it and fails; rank 0 alone says so, nothing is written
 sed 's/hours: 4}/hours: 4, bogus: 1}/' "$SRC/studies/doe-seat.yaml" > "$WORK/bad.yaml"
-for cmd in doe sensitivity calibrate; do
+for cmd in doe sensitivity calibrate optimize; do
   expect_status 1 -- "${MPIRUN[@]}" "$LHDOPT" "$cmd" "$WORK/bad.yaml" --out "$WORK/bad-$cmd"
   expect_count "$WORK/err" "lhdopt: $WORK/bad.yaml:" 1
   expect_count "$WORK/err" "error: unknown key 'bogus'" 1
