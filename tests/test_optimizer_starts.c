@@ -142,7 +142,10 @@ static void assert_same_point(const lhd_opt_point *a, const lhd_opt_point *b) {
   assert_int_equal(a->interrupted, b->interrupted);
 }
 
-static void minimize_case(enum lhd_opt_algorithm algorithm, int analytic) {
+/* The oracle: six starts one after another with the plain context, the rows into *serial;
+ * returns its settings. */
+static lhd_opt_settings serial_run(enum lhd_opt_algorithm algorithm, int analytic,
+                                   history *serial, lhd_opt_point *ref) {
   lhd_opt_settings s;
   lhd_opt_settings_default(&s);
   s.algorithm = algorithm;
@@ -150,22 +153,31 @@ static void minimize_case(enum lhd_opt_algorithm algorithm, int analytic) {
   s.seed = 7;
   s.threads = 1;
   s.record = record_run;
-  history serial = {0};
-  s.record_user = &serial;
-  lhd_opt_problem p = problem(&serial, 0, analytic);
-  lhd_opt_point ref;
-  assert_int_equal(lhd_opt_minimize(&p, &s, 0, NAN, 4, &ref), LHD_OK);
+  s.record_user = serial;
+  lhd_opt_problem p = problem(serial, 0, analytic);
+  assert_int_equal(lhd_opt_minimize(&p, &s, 0, NAN, 4, ref), LHD_OK);
+  return s;
+}
+
+/* The problem's start alone (the settings s with one start), the rows into *alone. */
+static void first_start_run(const lhd_opt_settings *s, int analytic, history *alone,
+                            lhd_opt_point *first) {
+  lhd_opt_settings one = *s;
+  one.starts = 1;
+  one.record_user = alone;
+  lhd_opt_problem p = problem(alone, 0, analytic);
+  assert_int_equal(lhd_opt_minimize(&p, &one, 0, NAN, 4, first), LHD_OK);
+}
+
+static void minimize_case(enum lhd_opt_algorithm algorithm, int analytic) {
+  history serial = {0}, alone = {0};
+  lhd_opt_point ref, first;
+  lhd_opt_settings s = serial_run(algorithm, analytic, &serial, &ref);
   /* the global minimum is found by one of the starts; the problem's start alone, in another
      basin, does not find it */
   assert_true(ref.feasible);
   assert_close_abs(ref.f[0], -2.0, 1e-6);
-  history alone = {0};
-  lhd_opt_settings one = s;
-  one.starts = 1;
-  one.record_user = &alone;
-  lhd_opt_problem p1 = problem(&alone, 0, analytic);
-  lhd_opt_point first;
-  assert_int_equal(lhd_opt_minimize(&p1, &one, 0, NAN, 4, &first), LHD_OK);
+  first_start_run(&s, analytic, &alone, &first);
   assert_true(first.f[0] > -2.0 + 0.1);
   free(alone.rows);
   assert_int_equal(ref.evaluations, serial.n);
@@ -212,20 +224,26 @@ static void test_concurrent_starts_mma_cobyla(void **state) {
 }
 
 /* The Pareto sweep: its end points use every start (concurrently), its sweep points one each,
- * warm-started from their neighbour; the front and the history are those of the serial run. */
-static void test_concurrent_starts_pareto(void **state) {
-  (void)state;
+ * warm-started from their neighbour; the front and the history are those of the serial run
+ * (serial_pareto: 4 starts, 6 points, the rows into *serial). */
+static lhd_opt_settings serial_pareto(history *serial, lhd_opt_point **ref, size_t *n_ref) {
   lhd_opt_settings s;
   lhd_opt_settings_default(&s);
   s.starts = 4;
   s.threads = 1;
   s.record = record_run;
+  s.record_user = serial;
+  lhd_opt_problem p = problem(serial, 0, 1);
+  assert_int_equal(lhd_opt_pareto(&p, &s, 6, ref, n_ref), LHD_OK);
+  return s;
+}
+
+static void test_concurrent_starts_pareto(void **state) {
+  (void)state;
   history serial = {0};
-  s.record_user = &serial;
-  lhd_opt_problem p = problem(&serial, 0, 1);
   lhd_opt_point *ref = NULL;
   size_t n_ref = 0;
-  assert_int_equal(lhd_opt_pareto(&p, &s, 6, &ref, &n_ref), LHD_OK);
+  lhd_opt_settings s = serial_pareto(&serial, &ref, &n_ref);
   assert_true(n_ref >= 2);
   for (int threads = 1; threads <= 3; threads++) {
     history whole = {0};
@@ -375,18 +393,9 @@ static lhd_opt_problem mapped_problem(history *h, int analytic, size_t rows) {
  * records too short for some starts' rows, those run again here, with the same results; a
  * map stopped after the first start gives the first start's result alone. */
 static void map_case(enum lhd_opt_algorithm algorithm, int analytic) {
-  lhd_opt_settings s;
-  lhd_opt_settings_default(&s);
-  s.algorithm = algorithm;
-  s.starts = 6;
-  s.seed = 7;
-  s.threads = 1;
-  s.record = record_run;
   history serial = {0};
-  s.record_user = &serial;
-  lhd_opt_problem p = problem(&serial, 0, analytic);
   lhd_opt_point ref;
-  assert_int_equal(lhd_opt_minimize(&p, &s, 0, NAN, 4, &ref), LHD_OK);
+  lhd_opt_settings s = serial_run(algorithm, analytic, &serial, &ref);
   lhd_opt_settings c = s;
   c.record = count_records;
   size_t fits[2] = {serial.n, serial.n / s.starts}; /* every start's rows; the mean */
@@ -403,12 +412,8 @@ static void map_case(enum lhd_opt_algorithm algorithm, int analytic) {
     free(whole.rows);
   }
   history alone = {0}, whole = {0};
-  lhd_opt_settings one = s;
-  one.starts = 1;
-  one.record_user = &alone;
-  lhd_opt_problem p1 = problem(&alone, 0, analytic);
   lhd_opt_point first, best;
-  assert_int_equal(lhd_opt_minimize(&p1, &one, 0, NAN, 4, &first), LHD_OK);
+  first_start_run(&s, analytic, &alone, &first);
   stop_at = 1;
   lhd_opt_problem q = mapped_problem(&whole, analytic, serial.n);
   assert_int_equal(lhd_opt_minimize(&q, &c, 0, NAN, 4, &best), LHD_OK);
@@ -429,18 +434,10 @@ static void test_mapped_starts(void **state) {
 /* The Pareto sweep with every sub-optimization through the map: the serial front and history. */
 static void test_mapped_pareto(void **state) {
   (void)state;
-  lhd_opt_settings s;
-  lhd_opt_settings_default(&s);
-  s.starts = 4;
-  s.threads = 1;
-  s.record = record_run;
   history serial = {0}, whole = {0};
-  s.record_user = &serial;
-  lhd_opt_problem p = problem(&serial, 0, 1);
   lhd_opt_point *ref = NULL, *pts = NULL;
   size_t n_ref = 0, n = 0;
-  assert_int_equal(lhd_opt_pareto(&p, &s, 6, &ref, &n_ref), LHD_OK);
-  lhd_opt_settings c = s;
+  lhd_opt_settings c = serial_pareto(&serial, &ref, &n_ref);
   c.record = count_records;
   stop_at = SIZE_MAX;
   lhd_opt_problem q = mapped_problem(&whole, 1, serial.n);
