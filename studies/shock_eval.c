@@ -24,8 +24,9 @@ typedef struct {
   double mz_mpa_per_m_s2;                /* Sd / Dzd of the default person */
 } run_outcome;
 
-/* A run's outcome as a record of lhd_parallel_map (its status and reason travel beside). */
-#define OUTCOME_VALUES (12 + 2 + LHD_SHOCK_STOPS_MAX)
+/* A run's outcome as a record of lhd_parallel_map (its status and reason travel beside): the
+ * duration, the 3 per-axis metrics of 3 axes, Dz, its t_m, m_z, the impacts, those per stop. */
+#define OUTCOME_VALUES (14 + LHD_SHOCK_STOPS_MAX)
 
 static void outcome_to_record(const run_outcome *o, double *v) {
   v[0] = o->duration_s;

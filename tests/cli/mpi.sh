@@ -81,11 +81,12 @@ expect_status 0 -- "${MPIRUN[@]}" "$LHDOPT" optimize "$WORK/opt.yaml" --out "$WO
 expect_count "$WORK/out" "study opt-seat, vehicle r1700g:" 1
 expect_same_optimize "$WORK/opt-mpi" "$WORK/opt-1"
 # more ranks than starts
-expect_status 0 -- timeout 300 "$MPIEXEC" -n 3 --oversubscribe "$LHDOPT" optimize "$WORK/opt.yaml" \
-  --out "$WORK/opt-mpi-3"
+expect_status 0 -- timeout 300 "$MPIEXEC" -n 3 --oversubscribe "$LHDOPT" optimize \
+  "$WORK/opt.yaml" --out "$WORK/opt-mpi-3"
 expect_same_optimize "$WORK/opt-mpi-3" "$WORK/opt-1"
 for f in pareto.csv history.csv best.csv best-vehicle.yaml polished.csv polished-vehicle.yaml; do
-  [ -s "$WORK/opt-mpi/$f" ] && PASSES=$((PASSES + 1)) || { echo "FAIL: no $f"; FAILS=$((FAILS + 1)); }
+  [ -s "$WORK/opt-mpi/$f" ] && PASSES=$((PASSES + 1)) ||
+    { echo "FAIL: no $f"; FAILS=$((FAILS + 1)); }
 done
 
 # a larger plan: the job killed mid-run (SIGTERM to mpirun, which ends its ranks), then resumed
