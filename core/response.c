@@ -1049,9 +1049,15 @@ done:
  * E = sum_r alpha_r beta_r^T each term is a bilinear form u^T K v or u^T Phi v: O(N^2) per
  * rank, output and term instead of products of N x N matrices. */
 
+/* A residual entry below this fraction of the first pivot is rounding of the difference dA of
+ * two perturbed systems, not a rank of it. */
+#define LOW_RANK_DROP 1e-10
+
 /* Rank factors of a real N x N matrix dA: dA = sum_r a_r b_r^T (r < *rank), a and b [N x N]
- * column r; singular values below 1e-10 of the largest are rounding of the difference and are
- * dropped. Errors: LHD_ENOMEM, LHD_ELAPACK. */
+ * column r, by Gaussian elimination with complete pivoting on its nonzero rows and columns
+ * (a cross approximation: exact after rank(dA) steps, O(rows x cols) work per rank, against a
+ * full SVD of the block); it stops when the largest residual entry falls below LOW_RANK_DROP of
+ * the first pivot. Errors: LHD_ENOMEM. */
 static int low_rank(const double *dA, size_t N, double *a, double *b, size_t *rank) {
   *rank = 0;
   size_t *rows = malloc(2 * N * sizeof *rows), *cols = rows + N, nr = 0, nc = 0;
@@ -1065,32 +1071,38 @@ static int low_rank(const double *dA, size_t N, double *a, double *b, size_t *ra
     if (row) rows[nr++] = i;
     if (col) cols[nc++] = i;
   }
-  if (!nr || !nc) {
-    free(rows);
-    return LHD_OK;
-  }
-  size_t k = nr < nc ? nr : nc;
-  double *m = malloc((nr * nc + nr * k + k * nc + k) * sizeof *m);
+  double *m = malloc((nr * nc + nr + nc + 1) * sizeof *m);
   if (!m) {
     free(rows);
     return LHD_ENOMEM;
   }
-  double *u = m + nr * nc, *vt = u + nr * k, *sv = vt + k * nc;
+  double *u = m + nr * nc, *w = u + nr; /* the pivot's column and its row over the pivot */
   for (size_t j = 0; j < nc; j++)
     for (size_t i = 0; i < nr; i++) m[i + nr * j] = dA[rows[i] + N * cols[j]];
-  int status = LAPACKE_dgesdd(LAPACK_COL_MAJOR, 'S', (lapack_int)nr, (lapack_int)nc, m,
-                              (lapack_int)nr, sv, u, (lapack_int)nr, vt, (lapack_int)k)
-                   ? LHD_ELAPACK
-                   : LHD_OK;
-  for (size_t r = 0; !status && r < k && sv[r] > 1e-10 * sv[0]; r++, (*rank)++) {
+  size_t k = nr < nc ? nr : nc;
+  double first = 0.0;
+  for (size_t r = 0; r < k; r++) {
+    size_t pi = 0, pj = 0;
+    double big = 0.0;
+    for (size_t j = 0; j < nc; j++)
+      for (size_t i = 0; i < nr; i++)
+        if (fabs(m[i + nr * j]) > big) big = fabs(m[i + nr * j]), pi = i, pj = j;
+    if (r == 0) first = big;
+    if (!(big > LOW_RANK_DROP * first)) break;
+    double pivot = m[pi + nr * pj];
+    for (size_t i = 0; i < nr; i++) u[i] = m[i + nr * pj];
+    for (size_t j = 0; j < nc; j++) w[j] = m[pi + nr * j] / pivot;
+    for (size_t j = 0; j < nc; j++)
+      for (size_t i = 0; i < nr; i++) m[i + nr * j] -= u[i] * w[j];
     memset(a + N * r, 0, N * sizeof *a);
     memset(b + N * r, 0, N * sizeof *b);
-    for (size_t i = 0; i < nr; i++) a[rows[i] + N * r] = sv[r] * u[i + nr * r];
-    for (size_t j = 0; j < nc; j++) b[cols[j] + N * r] = vt[r + k * j];
+    for (size_t i = 0; i < nr; i++) a[rows[i] + N * r] = u[i];
+    for (size_t j = 0; j < nc; j++) b[cols[j] + N * r] = w[j];
+    (*rank)++;
   }
   free(m);
   free(rows);
-  return status;
+  return LHD_OK;
 }
 
 /* The divided difference (e^{a d} - e^{b d}) / (a - b) from ea = e^{a d}, eb = e^{b d}; near
@@ -1154,7 +1166,7 @@ typedef struct {
 
 /* d rms / d theta of the outputs `need` marks (NULL: all; the others get 0) for each
  * parameter: d_rms[p * ny + y]. Errors: LHD_ENOMEM, LHD_EINVAL (a perturbed model of another
- * size), LHD_ELAPACK, and those of building the perturbed systems. */
+ * size) and those of building the perturbed systems. */
 static int covariance_tangent(const cov_solution *so, const lhd_output *outs, size_t n_out,
                               const lhd_response_input *in, const lhd_response_param *params,
                               size_t n_params, const unsigned char *need, double *d_rms) {
