@@ -1049,6 +1049,14 @@ done:
  * E = sum_r alpha_r beta_r^T each term is a bilinear form u^T K v or u^T Phi v: O(N^2) per
  * rank, output and term instead of products of N x N matrices. */
 
+/* The Lyapunov kernel -1 / (li + conj lj) in the eigenbasis, the division written out (the
+ * denominator's real part is below 0: the library's complex division, with its scaling for
+ * extreme magnitudes, is not needed and was a tenth of the tangent's set-up). */
+static double complex lyapunov_kernel(double complex li, double complex lj) {
+  double dr = creal(li) + creal(lj), di = cimag(li) - cimag(lj);
+  return -(dr - I * di) / (dr * dr + di * di);
+}
+
 /* A residual entry below this fraction of the first pivot is rounding of the difference dA of
  * two perturbed systems, not a rank of it. */
 #define LOW_RANK_DROP 1e-10
@@ -1106,12 +1114,15 @@ static int low_rank(const double *dA, size_t N, double *a, double *b, size_t *ra
 }
 
 /* The divided difference (e^{a d} - e^{b d}) / (a - b) from ea = e^{a d}, eb = e^{b d}; near
- * a = b, where it cancels, ea d (e^x - 1) / x with x = (b - a) d by its series. */
+ * a = b, where it cancels (|x| < 1e-4), ea d (e^x - 1) / x with x = (b - a) d by its series.
+ * The division is written out: a - b is then at least 1e-4 / d, no scaling is needed. */
 static double complex exp_divided_difference(double complex a, double complex b, double d,
                                              double complex ea, double complex eb) {
   double complex x = (b - a) * d;
-  if (cabs(x) < 1e-4) return ea * d * (1.0 + x / 2.0 + x * x / 6.0);
-  return (ea - eb) / (a - b);
+  double x2 = creal(x) * creal(x) + cimag(x) * cimag(x);
+  if (x2 < 1e-8) return ea * d * (1.0 + x / 2.0 + x * x / 6.0);
+  double complex h = a - b;
+  return (ea - eb) * conj(h) / (creal(h) * creal(h) + cimag(h) * cimag(h));
 }
 
 /* sum_i u_i w_i */
@@ -1203,7 +1214,7 @@ static int covariance_tangent(const cov_solution *so, const lhd_output *outs, si
   double complex *PL = Rv + N * nv, *PR = PL + N * nyl * np, *al = PR + N * nyl * np;
   double complex *be = al + N, *t1 = be + N, *t2 = t1 + N, *db = t2 + N, *KRv = db + N;
   for (size_t j = 0; j < N; j++)
-    for (size_t i = 0; i < N; i++) K[i + N * j] = -1.0 / (lam[i] + conj(lam[j]));
+    for (size_t i = 0; i < N; i++) K[i + N * j] = lyapunov_kernel(lam[i], lam[j]);
   /* S = K o (b b^H) over every noise; X_pair = K o (b_g b_h^H) over the pair's two noises */
   cblas_zgemm(CblasColMajor, CblasNoTrans, CblasConjTrans, (int)N, (int)N, (int)nn, &one, Bt,
               (int)N, Bt, (int)N, &zero, S, (int)N);
@@ -1398,10 +1409,7 @@ static void part_variances(size_t N, size_t ny, const double complex *lam,
   cblas_zgemm(CblasColMajor, CblasNoTrans, CblasConjTrans, (int)N, (int)N, (int)nc, &one, L2,
               (int)N, R2, (int)N, &zero, P, (int)N);
   for (size_t j = 0; j < N; j++)
-    for (size_t i = j; i < N; i++) {
-      double dr = creal(lam[i]) + creal(lam[j]), di = cimag(lam[i]) - cimag(lam[j]);
-      P[i + N * j] *= -(dr - I * di) / (dr * dr + di * di);
-    }
+    for (size_t i = j; i < N; i++) P[i + N * j] *= lyapunov_kernel(lam[i], lam[j]);
   cblas_zhemm(CblasColMajor, CblasRight, CblasLower, (int)ny, (int)N, &one, P, (int)N, Ct,
               (int)ny, &zero, Tm, (int)ny);
   for (size_t y = 0; y < ny; y++) {
@@ -1513,8 +1521,7 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
   /* Hermitian: the lower triangle is all the products below read */
   for (size_t j = 0; j < N; j++)
     for (size_t i = j; i < N; i++) {
-      double dr = creal(lam[i]) + creal(lam[j]), di = cimag(lam[i]) - cimag(lam[j]);
-      P[i + N * j] *= -(dr - I * di) / (dr * dr + di * di);
+      P[i + N * j] *= lyapunov_kernel(lam[i], lam[j]);
       absP[i + N * j] = cmag(P[i + N * j]);
     }
   /* variances Re(c~ P~ c~^H), and the same with magnitudes |c~| |P~| |c~|^T: the scale of the
