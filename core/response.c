@@ -1049,6 +1049,14 @@ done:
  * E = sum_r alpha_r beta_r^T each term is a bilinear form u^T K v or u^T Phi v: O(N^2) per
  * rank, output and term instead of products of N x N matrices. */
 
+/* a b as C computes it for finite a and b (the same bits), without Annex G's recovery of
+ * infinite parts when the result is NaN (a branch and a call to libgcc per product): the hot
+ * loops of the covariance path multiply finite numbers only, and this one vectorizes. */
+static inline double complex cmul(double complex a, double complex b) {
+  return CMPLX(creal(a) * creal(b) - cimag(a) * cimag(b),
+               creal(a) * cimag(b) + cimag(a) * creal(b));
+}
+
 /* The Lyapunov kernel -1 / (li + conj lj) in the eigenbasis, the division written out (the
  * denominator's real part is below 0: the library's complex division, with its scaling for
  * extreme magnitudes, is not needed and was a tenth of the tangent's set-up). */
@@ -1128,7 +1136,7 @@ static double complex exp_divided_difference(double complex a, double complex b,
 /* sum_i u_i w_i */
 static double complex zdot(size_t N, const double complex *u, const double complex *w) {
   double complex s = 0.0;
-  for (size_t i = 0; i < N; i++) s += u[i] * w[i];
+  for (size_t i = 0; i < N; i++) s += cmul(u[i], w[i]);
   return s;
 }
 
@@ -1218,13 +1226,13 @@ static int covariance_tangent(const cov_solution *so, const lhd_output *outs, si
   /* S = K o (b b^H) over every noise; X_pair = K o (b_g b_h^H) over the pair's two noises */
   cblas_zgemm(CblasColMajor, CblasNoTrans, CblasConjTrans, (int)N, (int)N, (int)nn, &one, Bt,
               (int)N, Bt, (int)N, &zero, S, (int)N);
-  for (size_t i = 0; i < NN; i++) S[i] *= K[i];
+  for (size_t i = 0; i < NN; i++) S[i] = cmul(S[i], K[i]);
   for (size_t q = 0; q < np; q++) {
     double complex *Xq = X + NN * q, *Pq = Phi + NN * q, *e = E + N * q;
     double delta = sy->cs.group_delay_s[ph[q]] - sy->cs.group_delay_s[pg[q]];
     cblas_zgemm(CblasColMajor, CblasNoTrans, CblasConjTrans, (int)N, (int)N, 2, &one,
                 Bt + N * 2 * pg[q], (int)N, Bt + N * 2 * ph[q], (int)N, &zero, Xq, (int)N);
-    for (size_t i = 0; i < NN; i++) Xq[i] *= K[i];
+    for (size_t i = 0; i < NN; i++) Xq[i] = cmul(Xq[i], K[i]);
     for (size_t i = 0; i < N; i++) e[i] = cexp(lam[i] * delta);
     for (size_t j = 0; j < N; j++)
       for (size_t i = 0; i < N; i++)
@@ -1243,8 +1251,8 @@ static int covariance_tangent(const cov_solution *so, const lhd_output *outs, si
       cblas_zgemv(CblasColMajor, CblasNoTrans, (int)N, (int)N, &one, Xq, (int)N, t1, 1, &zero, w,
                   1);
       /* (D X + X^H D^H) c^H */
-      for (size_t i = 0; i < N; i++) t2[i] += e[i] * w[i];
-      for (size_t i = 0; i < N; i++) db[i] = conj(e[i]) * t1[i];
+      for (size_t i = 0; i < N; i++) t2[i] += cmul(e[i], w[i]);
+      for (size_t i = 0; i < N; i++) db[i] = cmul(conj(e[i]), t1[i]);
       cblas_zgemv(CblasColMajor, CblasConjTrans, (int)N, (int)N, &one, Xq, (int)N, db, 1, &one,
                   t2, 1);
     }
@@ -1280,15 +1288,15 @@ static int covariance_tangent(const cov_solution *so, const lhd_output *outs, si
     }
     for (size_t r = 0; r < rank; r++) {
       const double *a = ra + N * r, *b = rb + N * r;
-      for (size_t i = 0; i < N; i++) { /* alpha = Ui a, beta = V^T b */
-        double complex sa = 0.0, sb = 0.0;
-        for (size_t k = 0; k < N; k++) {
-          sa += Ui[i + N * k] * a[k];
-          sb += V[k + N * i] * b[k];
-        }
-        al[i] = sa;
-        be[i] = sb;
-      }
+      /* alpha = Ui a column by column, beta = V^T b, over the nonzero entries of a and b (the
+       * rows and columns dA touches: the same sums in the same order) */
+      for (size_t i = 0; i < N; i++) al[i] = be[i] = 0.0;
+      for (size_t k = 0; k < N; k++)
+        if (a[k] != 0.0)
+          for (size_t i = 0; i < N; i++) al[i] += Ui[i + N * k] * a[k];
+      for (size_t i = 0; i < N; i++)
+        for (size_t k = 0; k < N; k++)
+          if (b[k] != 0.0) be[i] += V[k + N * i] * b[k];
       /* K-form vectors: right ones in Rv, left ones in Lv; x = S^T beta (then per pair
        * x = X^T beta, xb = X conj(beta)) */
       cblas_zgemv(CblasColMajor, CblasTrans, (int)N, (int)N, &one, S, (int)N, be, 1, &zero, t1,
@@ -1296,8 +1304,8 @@ static int covariance_tangent(const cov_solution *so, const lhd_output *outs, si
       for (size_t l = 0; l < nyl; l++) {
         const double complex *c = C + N * l;
         for (size_t i = 0; i < N; i++) {
-          Lv[i + N * l] = c[i] * al[i];
-          Rv[i + N * l] = conj(c[i]) * t1[i];
+          Lv[i + N * l] = cmul(c[i], al[i]);
+          Rv[i + N * l] = cmul(conj(c[i]), t1[i]);
         }
       }
       for (size_t q = 0; q < np; q++) {
@@ -1313,12 +1321,13 @@ static int covariance_tangent(const cov_solution *so, const lhd_output *outs, si
           double complex *L4 = L3 + N * nyl, *R4 = R3 + N * nyl;
           double complex *L2 = PL + N * (l + nyl * q), *R2 = PR + N * (l + nyl * q);
           for (size_t i = 0; i < N; i++) {
-            L3[i] = c[i] * e[i] * al[i];
-            R3[i] = conj(c[i]) * t1[i];
-            L4[i] = c[i] * e[i] * t2[i];
-            R4[i] = conj(al[i]) * conj(c[i]);
-            L2[i] = c[i] * al[i];
-            R2[i] = be[i] * w[i];
+            double complex ce = cmul(c[i], e[i]);
+            L3[i] = cmul(ce, al[i]);
+            R3[i] = cmul(conj(c[i]), t1[i]);
+            L4[i] = cmul(ce, t2[i]);
+            R4[i] = cmul(conj(al[i]), conj(c[i]));
+            L2[i] = cmul(c[i], al[i]);
+            R2[i] = cmul(be[i], w[i]);
           }
         }
       }
@@ -1409,7 +1418,7 @@ static void part_variances(size_t N, size_t ny, const double complex *lam,
   cblas_zgemm(CblasColMajor, CblasNoTrans, CblasConjTrans, (int)N, (int)N, (int)nc, &one, L2,
               (int)N, R2, (int)N, &zero, P, (int)N);
   for (size_t j = 0; j < N; j++)
-    for (size_t i = j; i < N; i++) P[i + N * j] *= lyapunov_kernel(lam[i], lam[j]);
+    for (size_t i = j; i < N; i++) P[i + N * j] = cmul(P[i + N * j], lyapunov_kernel(lam[i], lam[j]));
   cblas_zhemm(CblasColMajor, CblasRight, CblasLower, (int)ny, (int)N, &one, P, (int)N, Ct,
               (int)ny, &zero, Tm, (int)ny);
   for (size_t y = 0; y < ny; y++) {
@@ -1521,7 +1530,7 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
   /* Hermitian: the lower triangle is all the products below read */
   for (size_t j = 0; j < N; j++)
     for (size_t i = j; i < N; i++) {
-      P[i + N * j] *= lyapunov_kernel(lam[i], lam[j]);
+      P[i + N * j] = cmul(P[i + N * j], lyapunov_kernel(lam[i], lam[j]));
       absP[i + N * j] = cmag(P[i + N * j]);
     }
   /* variances Re(c~ P~ c~^H), and the same with magnitudes |c~| |P~| |c~|^T: the scale of the
