@@ -129,14 +129,58 @@ static int level_result(const lhd_ensemble *ensemble, const lhd_ensemble_result 
   return status;
 }
 
+void lhd_ensemble_models_free(lhd_ensemble_models *models) {
+  if (!models) return;
+  for (size_t l = 0; models->assembled && l < models->n_load_cases; l++)
+    if (models->assembled[l]) lhd_model_free(&models->models[l]);
+  for (size_t t = 0; models->perturbed_assembled && t < 2 * models->n_load_cases * models->n_params;
+       t++)
+    if (models->perturbed_assembled[t]) lhd_model_free(&models->perturbed[t]);
+  free(models->models);
+  free(models->assembled);
+  free(models->perturbed);
+  free(models->perturbed_assembled);
+  memset(models, 0, sizeof *models);
+}
+
+/* Move the load-case slots' models that were assembled (ok) into *keep: models [nl], the
+ * perturbed ones tmodels [2 nl np] in keep's layout (the slots' own). */
+static int models_hand_over(lhd_model *models, const int *model_status, lhd_model *tmodels,
+                            const unsigned char *tmodel_ok, size_t nl, size_t np,
+                            lhd_ensemble_models *keep) {
+  keep->n_load_cases = nl;
+  keep->n_params = np;
+  keep->models = calloc(nl, sizeof *keep->models);
+  keep->assembled = calloc(nl, 1);
+  keep->perturbed = calloc(2 * nl * np + 1, sizeof *keep->perturbed);
+  keep->perturbed_assembled = calloc(2 * nl * np + 1, 1);
+  if (!keep->models || !keep->assembled || !keep->perturbed || !keep->perturbed_assembled)
+    return LHD_ENOMEM;
+  for (size_t l = 0; l < nl; l++) {
+    if (model_status[l]) continue;
+    keep->models[l] = models[l];
+    keep->assembled[l] = 1;
+    memset(&models[l], 0, sizeof models[l]);
+  }
+  for (size_t t = 0; t < 2 * nl * np; t++) {
+    if (!tmodel_ok[t]) continue;
+    keep->perturbed[t] = tmodels[t];
+    keep->perturbed_assembled[t] = 1;
+    memset(&tmodels[t], 0, sizeof tmodels[t]);
+  }
+  return LHD_OK;
+}
+
 /* lhd_ensemble_evaluate, with n_params > 0 lhd_ensemble_evaluate_tangent, with n_levels > 0
- * lhd_ensemble_evaluate_road_levels (into levels[], result NULL). */
+ * lhd_ensemble_evaluate_road_levels (into levels[], result NULL); with keep, the load cases'
+ * models handed over (lhd_ensemble_evaluate_models). */
 static int ensemble_run(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
                         enum lhd_response_method method, int threads,
                         const lhd_ensemble_param *params, size_t np,
                         lhd_output_filter needed, void *user, const double *road_scale,
                         size_t n_levels, lhd_ensemble_result *levels,
-                        lhd_ensemble_result *result) {
+                        lhd_ensemble_result *result, lhd_ensemble_models *keep) {
+  if (keep) memset(keep, 0, sizeof *keep);
   if (result) memset(result, 0, sizeof *result);
   if (levels) memset(levels, 0, n_levels * sizeof *levels);
   if (!vehicle || !ensemble || (!result && !n_levels) || !ensemble->n_scenarios)
@@ -173,10 +217,11 @@ static int ensemble_run(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble
   size_t *tn_outs = calloc(nt ? nt : 1, sizeof *tn_outs);
   lhd_response_param *rparams = calloc(ns * np + 1, sizeof *rparams);
   int *tangent_status = calloc(nm, sizeof *tangent_status); /* [slot] its perturbed models' */
+  unsigned char *tmodel_ok = calloc(nt ? nt : 1, 1);          /* [t] assembled */
   int status = LHD_ENOMEM;
   if (!models || !model_status || !outs || !n_outs || !slot || !own || !r.status ||
       !r.method_used || !r.reason || !model_why || !r.aw_m_s2 || !r.av_m_s2 || !tmodels ||
-      !town || !touts || !tn_outs || !rparams || !tangent_status)
+      !town || !touts || !tn_outs || !rparams || !tangent_status || !tmodel_ok)
     goto done;
   for (size_t m = 0, extra = nl; m < ns; m++)
     slot[m] = ensemble->scenarios[m].n_overrides ? extra++ : ensemble->scenarios[m].load_case;
@@ -207,6 +252,7 @@ static int ensemble_run(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble
       const lhd_ensemble_param *pa = &params[(t / 2) % np];
       int ts = slot_model(t % 2 ? pa->hi : pa->lo, sc, l, &town[t], &tmodels[t], &touts[t],
                           &tn_outs[t], NULL);
+      tmodel_ok[t] = !ts;
       if (!ts && tn_outs[t] != n_outs[m]) ts = LHD_EINVAL;
       if (ts && !tangent_status[m]) tangent_status[m] = ts;
     }
@@ -353,7 +399,8 @@ static int ensemble_run(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble
   }
   status = ensemble_exposure(ensemble, &r);
   if (status) goto done;
-  status = LHD_OK;
+  status = keep ? models_hand_over(models, model_status, tmodels, tmodel_ok, nl, np, keep)
+                : LHD_OK;
 done:
   for (size_t m = 0; models && m < nm; m++) {
     if (outs) free(outs[m]);
@@ -371,6 +418,7 @@ done:
   free(tn_outs);
   free(rparams);
   free(tangent_status);
+  free(tmodel_ok);
   free(models);
   free(own);
   free(slot);
@@ -387,17 +435,28 @@ int lhd_ensemble_evaluate(const lhd_vehicle *vehicle, const lhd_ensemble *ensemb
                           enum lhd_response_method method, int threads,
                           lhd_ensemble_result *result) {
   return ensemble_run(vehicle, ensemble, method, threads, NULL, 0, NULL, NULL, NULL, 0, NULL,
-                      result);
+                      result, NULL);
 }
 
 int lhd_ensemble_evaluate_tangent(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
                                   int threads, const lhd_ensemble_param *params,
                                   size_t n_params, lhd_output_filter needed, void *user,
                                   lhd_ensemble_result *result) {
+  return lhd_ensemble_evaluate_models(vehicle, ensemble, LHD_RESPONSE_COVARIANCE, threads, params,
+                                      n_params, needed, user, result, NULL);
+}
+
+int lhd_ensemble_evaluate_models(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
+                                 enum lhd_response_method method, int threads,
+                                 const lhd_ensemble_param *params, size_t n_params,
+                                 lhd_output_filter needed, void *user,
+                                 lhd_ensemble_result *result, lhd_ensemble_models *models) {
   if (result) memset(result, 0, sizeof *result);
-  if (n_params && !params) return LHD_EINVAL;
-  return ensemble_run(vehicle, ensemble, LHD_RESPONSE_COVARIANCE, threads, params, n_params,
-                      needed, user, NULL, 0, NULL, result);
+  if (models) memset(models, 0, sizeof *models);
+  if ((n_params && !params) || (n_params && method != LHD_RESPONSE_COVARIANCE))
+    return LHD_EINVAL;
+  return ensemble_run(vehicle, ensemble, method, threads, params, n_params, needed, user, NULL, 0,
+                      NULL, result, models);
 }
 
 int lhd_ensemble_evaluate_road_levels(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
@@ -409,5 +468,5 @@ int lhd_ensemble_evaluate_road_levels(const lhd_vehicle *vehicle, const lhd_ense
   for (size_t k = 0; k < n_levels; k++)
     if (!(road_scale[k] >= 0.0) || !isfinite(road_scale[k])) return LHD_EINVAL;
   return ensemble_run(vehicle, ensemble, method, threads, NULL, 0, NULL, NULL, road_scale,
-                      n_levels, results, NULL);
+                      n_levels, results, NULL, NULL);
 }

@@ -135,6 +135,31 @@ int lhd_ensemble_evaluate_road_levels(const lhd_vehicle *vehicle, const lhd_ense
 /* Free a result's arrays and zero it; NULL is a no-op. */
 void lhd_ensemble_result_free(lhd_ensemble_result *result);
 
+/* The load cases' models an evaluation assembled, handed to the caller, which need not
+ * assemble them again (a design evaluation's model constraints read the same ones):
+ * models[l] when assembled[l], and with parameters the perturbed ones, perturbed[2 * (l *
+ * n_params + p) + k] (k 0: theta - h, 1: theta + h) when perturbed_assembled[...] is set. A
+ * caller may move a model out (clearing its flag). */
+typedef struct {
+  size_t n_load_cases, n_params;
+  lhd_model *models;                  /* [n_load_cases] */
+  unsigned char *assembled;           /* [n_load_cases] */
+  lhd_model *perturbed;               /* [2 x n_load_cases x n_params] */
+  unsigned char *perturbed_assembled; /* [2 x n_load_cases x n_params] */
+} lhd_ensemble_models;
+
+/* lhd_ensemble_evaluate (n_params 0) or lhd_ensemble_evaluate_tangent (n_params > 0, the
+ * covariance path) that also hands over the load cases' models in *models (zeroed first; free
+ * with lhd_ensemble_models_free, also after a failure). Errors as those two. */
+int lhd_ensemble_evaluate_models(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
+                                 enum lhd_response_method method, int threads,
+                                 const lhd_ensemble_param *params, size_t n_params,
+                                 lhd_output_filter needed, void *user,
+                                 lhd_ensemble_result *result, lhd_ensemble_models *models);
+
+/* Free the models still flagged and the arrays, and zero *models; NULL is a no-op. */
+void lhd_ensemble_models_free(lhd_ensemble_models *models);
+
 #ifdef __cplusplus
 }
 #endif

@@ -401,6 +401,19 @@ static void load_cases_free(load_cases *lc) {
   free(lc->state);
 }
 
+/* Take over the models an ensemble evaluation assembled: models[l * stride] for load case l
+ * when assembled[l * stride] (then cleared: the load cases own it). The same models as
+ * lhd_model_assemble would give here (the same vehicle and load case). */
+static void load_cases_adopt(load_cases *lc, lhd_model *models, unsigned char *assembled,
+                             size_t stride) {
+  for (size_t l = 0; l < lc->n; l++) {
+    if (lc->state[l] || !assembled[l * stride]) continue;
+    lc->models[l] = models[l * stride];
+    lc->state[l] = 1;
+    assembled[l * stride] = 0;
+  }
+}
+
 /* The model of load case l and, when `modes` is not NULL, its modes: undamped ones only unless
  * `damped` (a frequency needs no damped modes: no eigenvalue problem of the state matrix). */
 static int load_case_get(load_cases *lc, size_t l, const lhd_model **model,
@@ -899,7 +912,7 @@ static int damping_derivative(const lhd_model *m, const lhd_modes *modes, size_t
  * eigenvalue's (damping_derivative; an overdamped mode by central differences of its modes).
  * lc: the reference vehicle's load cases, their modes computed. */
 static int model_constraint_derivatives(const lhd_design_problem *p, load_cases *lc,
-                                        vehicle_tangent *t) {
+                                        lhd_ensemble_models *km, vehicle_tangent *t) {
   int any = 0;
   for (size_t j = 0; j < p->n_constraints; j++)
     any |= p->constraints[j].kind == LHD_CONSTRAINT_STATIC_DEFLECTION ||
@@ -920,6 +933,11 @@ static int model_constraint_derivatives(const lhd_design_problem *p, load_cases 
     load_cases lo, hi;
     int s_lo = load_cases_init(&lo, t->param[q].lo), s_hi = load_cases_init(&hi, t->param[q].hi);
     status = s_lo ? s_lo : s_hi;
+    if (!status && km->n_params == t->n && km->n_load_cases == lo.n) {
+      load_cases_adopt(&lo, km->perturbed + 2 * q, km->perturbed_assembled + 2 * q, 2 * t->n);
+      load_cases_adopt(&hi, km->perturbed + 2 * q + 1, km->perturbed_assembled + 2 * q + 1,
+                       2 * t->n);
+    }
     double span = t->param[q].span;
     for (size_t j = 0; j < p->n_constraints && !status; j++) {
       const lhd_constraint *c = &p->constraints[j];
@@ -1080,16 +1098,22 @@ static int evaluate_vehicle(const lhd_design_problem *p, const lhd_vehicle *vp,
                             lhd_ensemble_result *r_out, vehicle_tangent *t, lhd_diag *diag) {
   lhd_vehicle v = *vp; /* shallow: read only */
   lhd_ensemble_result r;
+  lhd_ensemble_models km; /* the ensemble's models, which the constraints read too */
   const void *who[2] = {p, &v};
-  int status = t ? lhd_ensemble_evaluate_tangent(&v, ens, p->threads, t->param, t->n,
-                                                 output_needed, (void *)who, &r)
-                 : lhd_ensemble_evaluate(&v, ens, p->method, p->threads, &r);
-  if (status) return status;
+  int status = lhd_ensemble_evaluate_models(&v, ens, t ? LHD_RESPONSE_COVARIANCE : p->method,
+                                            p->threads, t ? t->param : NULL, t ? t->n : 0,
+                                            output_needed, (void *)who, &r, &km);
+  if (status) {
+    lhd_ensemble_models_free(&km);
+    return status;
+  }
   if (t) t->valid = r.tangent_valid;
   load_cases lc;
   int lc_status = load_cases_init(&lc, &v);
+  if (!lc_status && km.n_load_cases == lc.n) load_cases_adopt(&lc, km.models, km.assembled, 1);
   status = vehicle_values(p, &v, ens, &r, &lc, lc_status, out, t, diag);
-  if (!status && t && t->valid && model_constraint_derivatives(p, &lc, t)) t->valid = 0;
+  if (!status && t && t->valid && model_constraint_derivatives(p, &lc, &km, t)) t->valid = 0;
+  lhd_ensemble_models_free(&km);
   load_cases_free(&lc);
   if (r_out && !status) *r_out = r;
   else lhd_ensemble_result_free(&r);
