@@ -1140,6 +1140,74 @@ static double complex zdot(size_t N, const double complex *u, const double compl
   return s;
 }
 
+/* The eigenbasis' conjugate pairs, as the blocks' dgeev gives them: kind[k] 1 for the first of a
+ * pair (Im > 0, its conjugate at k + 1), 2 for the second, 0 for a real eigenvalue. Returns 0
+ * when the eigenvalues do not come so. */
+static int conjugate_pairs(size_t N, const double complex *lam, unsigned char *kind) {
+  for (size_t k = 0; k < N; k++) {
+    kind[k] = 0;
+    if (cimag(lam[k]) == 0.0) continue;
+    if (!(cimag(lam[k]) > 0.0) || k + 1 >= N || lam[k + 1] != conj(lam[k])) return 0;
+    kind[k] = 1;
+    kind[++k] = 2;
+  }
+  return 1;
+}
+
+/* The real coordinates uh of m conjugate-symmetric vectors u (columns of N; u at a pair's second
+ * index the conjugate of u at its first): u = Q uh, Q = [1 i; 1 -i] on a pair, 1 on a real
+ * eigenvalue (a pair's two entries averaged against rounding). */
+static void real_coordinates(size_t N, const unsigned char *kind, const double complex *u,
+                             size_t m, double *uh) {
+  for (size_t c = 0; c < m; c++) {
+    const double complex *x = u + N * c;
+    double *y = uh + N * c;
+    for (size_t k = 0; k < N; k++) {
+      if (!kind[k]) {
+        y[k] = creal(x[k]);
+        continue;
+      }
+      y[k] = 0.5 * (creal(x[k]) + creal(x[k + 1]));
+      y[k + 1] = 0.5 * (cimag(x[k]) - cimag(x[k + 1]));
+      k++;
+    }
+  }
+}
+
+/* The real N x N matrix Mh = Q^T M Q of a pair-symmetric M (M at two indices' partners the
+ * conjugate of M at them, as the kernel K and the divided differences Phi of a real matrix'
+ * eigenvalues): u^T M v = uh^T Mh vh for conjugate-symmetric u and v, a real product of a
+ * quarter of the complex one's work. T: [N x N] work. */
+static void real_bilinear(size_t N, const unsigned char *kind, const double complex *M,
+                          double complex *T, double *Mh) {
+  for (size_t j = 0; j < N; j++) { /* T = M Q */
+    const double complex *m0 = M + N * j, *m1 = m0 + N;
+    if (!kind[j]) {
+      memcpy(T + N * j, m0, N * sizeof *T);
+      continue;
+    }
+    for (size_t i = 0; i < N; i++) {
+      double complex d = m0[i] - m1[i];
+      T[i + N * j] = m0[i] + m1[i];
+      T[i + N * (j + 1)] = CMPLX(-cimag(d), creal(d)); /* i d */
+    }
+    j++;
+  }
+  for (size_t j = 0; j < N; j++) /* Mh = Re(Q^T T) */
+    for (size_t i = 0; i < N; i++) {
+      const double complex *t = T + i + N * j;
+      Mh[i + N * j] = kind[i] == 0   ? creal(t[0])
+                      : kind[i] == 1 ? creal(t[0]) + creal(t[1])
+                                     : cimag(t[0]) - cimag(t[-1]);
+    }
+}
+
+static double ddot_plain(size_t N, const double *u, const double *w) {
+  double s = 0.0;
+  for (size_t i = 0; i < N; i++) s += u[i] * w[i];
+  return s;
+}
+
 /* Express a perturbed system (built on `model`) in the position coordinates of the reference
  * model `ref`: where the stiffness matrix is singular (rolling tyres) the position states are
  * an eigenbasis of its range, which turns with every change of a stiffness, so the perturbed
@@ -1210,17 +1278,27 @@ static int covariance_tangent(const cov_solution *so, const lhd_output *outs, si
   size_t nv = nyl * (1 + 2 * np); /* vectors per rank through K */
   size_t total = NN * (2 + 2 * np) /* K, S, X and Phi per pair */ + N * np /* e per pair */ +
                  N * nyl * (1 + np) /* c, w per pair */ + 2 * N * nv /* K-form vectors */ +
-                 2 * N * nyl * np /* Phi-form vectors */ + N * nv /* products */ + 5 * N;
+                 2 * N * nyl * np /* Phi-form vectors */ + 5 * N;
   double complex *wsp = malloc(total * sizeof *wsp);
   double *psi = malloc(N * nyl * sizeof *psi), *dvar = malloc(nyl * sizeof *dvar);
   double *dA = malloc(NN * sizeof *dA), *ra = malloc(2 * NN * sizeof *ra), *rb = ra + NN;
   double *dB = malloc(N * nn * sizeof *dB), *dC = malloc(ny * N * sizeof *dC);
-  int status = yl && wsp && psi && dvar && dA && ra && dB && dC ? LHD_OK : LHD_ENOMEM;
+  /* the real forms: Kh, Phih per pair, the K- and Phi-form vectors' real coordinates, their
+   * products; the conjugate pairs and a complex N x N work matrix */
+  double *rsp = malloc((NN * (1 + np) + 3 * N * nv + 2 * N * nyl + 1) * sizeof *rsp);
+  unsigned char *kind = malloc(N);
+  double complex *Tw = malloc(NN * sizeof *Tw);
+  int status = yl && wsp && psi && dvar && dA && ra && dB && dC && rsp && kind && Tw
+                   ? LHD_OK
+                   : LHD_ENOMEM;
+  if (!status && !conjugate_pairs(N, lam, kind)) status = LHD_ENUMERIC;
   if (status) goto done;
+  double *Kh = rsp, *Phih = Kh + NN, *Lh = Phih + NN * np, *Rh = Lh + N * nv, *KRh = Rh + N * nv;
+  double *PLh = KRh + N * nv, *PRh = PLh + N * nyl;
   double complex *K = wsp, *S = K + NN, *X = S + NN, *Phi = X + NN * np, *E = Phi + NN * np;
   double complex *C = E + N * np, *W = C + N * nyl, *Lv = W + N * nyl * np, *Rv = Lv + N * nv;
   double complex *PL = Rv + N * nv, *PR = PL + N * nyl * np, *al = PR + N * nyl * np;
-  double complex *be = al + N, *t1 = be + N, *t2 = t1 + N, *db = t2 + N, *KRv = db + N;
+  double complex *be = al + N, *t1 = be + N, *t2 = t1 + N, *db = t2 + N;
   for (size_t j = 0; j < N; j++)
     for (size_t i = 0; i < N; i++) K[i + N * j] = lyapunov_kernel(lam[i], lam[j]);
   /* S = K o (b b^H) over every noise; X_pair = K o (b_g b_h^H) over the pair's two noises */
@@ -1237,7 +1315,9 @@ static int covariance_tangent(const cov_solution *so, const lhd_output *outs, si
     for (size_t j = 0; j < N; j++)
       for (size_t i = 0; i < N; i++)
         Pq[i + N * j] = exp_divided_difference(lam[i], lam[j], delta, e[i], e[j]);
+    real_bilinear(N, kind, Pq, Tw, Phih + NN * q);
   }
+  real_bilinear(N, kind, K, Tw, Kh);
   /* per output: its row c, w = X c^H per pair, psi = Re V P~ c^H */
   for (size_t l = 0; l < nyl; l++) {
     double complex *c = C + N * l;
@@ -1331,16 +1411,21 @@ static int covariance_tangent(const cov_solution *so, const lhd_output *outs, si
           }
         }
       }
-      /* the K forms Lv^T K Rv column by column, then the Phi forms pair by pair */
-      cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)N, (int)nv, (int)N, &one, K,
-                  (int)N, Rv, (int)N, &zero, KRv, (int)N);
+      /* the K forms Lv^T K Rv column by column, then the Phi forms pair by pair: real, for the
+       * vectors are conjugate-symmetric and K, Phi pair-symmetric (real_bilinear) */
+      real_coordinates(N, kind, Lv, nv, Lh);
+      real_coordinates(N, kind, Rv, nv, Rh);
+      cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)N, (int)nv, (int)N, 1.0, Kh,
+                  (int)N, Rh, (int)N, 0.0, KRh, (int)N);
       for (size_t v = 0; v < nv; v++)
-        dvar[v % nyl] += 2.0 * creal(zdot(N, Lv + N * v, KRv + N * v));
+        dvar[v % nyl] += 2.0 * ddot_plain(N, Lh + N * v, KRh + N * v);
       for (size_t q = 0; q < np; q++) {
-        cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)N, (int)nyl, (int)N, &one,
-                    Phi + NN * q, (int)N, PR + N * nyl * q, (int)N, &zero, KRv, (int)N);
+        real_coordinates(N, kind, PL + N * nyl * q, nyl, PLh);
+        real_coordinates(N, kind, PR + N * nyl * q, nyl, PRh);
+        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)N, (int)nyl, (int)N, 1.0,
+                    Phih + NN * q, (int)N, PRh, (int)N, 0.0, KRh, (int)N);
         for (size_t l = 0; l < nyl; l++)
-          dvar[l] += 2.0 * creal(zdot(N, PL + N * (l + nyl * q), KRv + N * l));
+          dvar[l] += 2.0 * ddot_plain(N, PLh + N * l, KRh + N * l);
       }
     }
     /* the noises' inputs: b = Ui B moves by Ui dB */
@@ -1391,6 +1476,9 @@ static int covariance_tangent(const cov_solution *so, const lhd_output *outs, si
 done:
   free(yl);
   free(wsp);
+  free(rsp);
+  free(kind);
+  free(Tw);
   free(psi);
   free(dvar);
   free(dA);
