@@ -175,15 +175,20 @@ static int eliminate_constraints(double *A, size_t m, size_t n_full, const int *
   return LHD_OK;
 }
 
-/* out (rows x n) = in (rows x n_full) * T (n_full x n), all column-major. */
+/* out (rows x n) = in (rows x n_full) * T (n_full x n), all column-major. T is mostly zeros
+ * (each reduced coordinate moves a few full ones): the sums run over its nonzero entries only,
+ * in the same order (the same bits as the full sums). */
 static void reduce_rows(const double *in, size_t rows, size_t n_full, const double *T, size_t n,
                         double *out) {
-  for (size_t j = 0; j < n; j++)
-    for (size_t r = 0; r < rows; r++) {
-      double sum = 0.0;
-      for (size_t c = 0; c < n_full; c++) sum += in[r + rows * c] * T[c + n_full * j];
-      out[r + rows * j] = sum;
+  for (size_t j = 0; j < n; j++) {
+    double *o = out + rows * j;
+    for (size_t r = 0; r < rows; r++) o[r] = 0.0;
+    for (size_t c = 0; c < n_full; c++) {
+      double t = T[c + n_full * j];
+      if (t == 0.0) continue;
+      for (size_t r = 0; r < rows; r++) o[r] += in[r + rows * c] * t;
     }
+  }
 }
 
 /* Dominant "body.dof" of the eigenvector of the stiffness Kmat (n x n) with the smallest
