@@ -35,8 +35,8 @@ connections:
     a: seat
     b: cab
     point: [-2.1093878, 0, 1.6]
-    kz: {value: 2000.0000000000002, source: "optimize: best design of study seed-seat"}
-    cz: {value: 544.7898983201833, source: "optimize: best design of study seed-seat"}
+    kz: {value: 2000.0000000000125, source: "optimize: best design of study seed-seat"}
+    cz: {value: 544.7898983201794, source: "optimize: best design of study seed-seat"}
   - name: front_body
     a: body
     b: front_wheels
