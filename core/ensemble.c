@@ -140,6 +140,9 @@ void lhd_ensemble_models_free(lhd_ensemble_models *models) {
   free(models->assembled);
   free(models->perturbed);
   free(models->perturbed_assembled);
+  for (size_t l = 0; models->bases && l < models->n_load_cases; l++)
+    lhd_response_basis_free(models->bases[l]);
+  free(models->bases);
   memset(models, 0, sizeof *models);
 }
 
@@ -148,7 +151,6 @@ void lhd_ensemble_models_free(lhd_ensemble_models *models) {
 static int models_hand_over(lhd_model *models, const int *model_status, lhd_model *tmodels,
                             const unsigned char *tmodel_ok, size_t nl, size_t np,
                             lhd_ensemble_models *keep) {
-  keep->n_load_cases = nl;
   keep->n_params = np;
   keep->models = calloc(nl, sizeof *keep->models);
   keep->assembled = calloc(nl, 1);
@@ -171,15 +173,28 @@ static int models_hand_over(lhd_model *models, const int *model_status, lhd_mode
   return LHD_OK;
 }
 
+/* The scenario of load-case slot l (no overrides) whose state matrix is load case l's at speed
+ * v (any of them when the model does not depend on the speed), or ns. */
+static size_t scenario_at_speed(const lhd_ensemble *ensemble, const size_t *slot,
+                                const lhd_model *model, size_t l, double v) {
+  size_t ns = ensemble->n_scenarios;
+  for (size_t s = 0; s < ns; s++)
+    if (slot[s] == l &&
+        (ensemble->scenarios[s].speed_m_s == v || !lhd_model_speed_dependent(model)))
+      return s;
+  return ns;
+}
+
 /* lhd_ensemble_evaluate, with n_params > 0 lhd_ensemble_evaluate_tangent, with n_levels > 0
  * lhd_ensemble_evaluate_road_levels (into levels[], result NULL); with keep, the load cases'
- * models handed over (lhd_ensemble_evaluate_models). */
+ * models and their decompositions at basis_speed handed over (lhd_ensemble_evaluate_models). */
 static int ensemble_run(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
                         enum lhd_response_method method, int threads,
                         const lhd_ensemble_param *params, size_t np,
                         lhd_output_filter needed, void *user, const double *road_scale,
                         size_t n_levels, lhd_ensemble_result *levels,
-                        lhd_ensemble_result *result, lhd_ensemble_models *keep) {
+                        lhd_ensemble_result *result, lhd_ensemble_models *keep,
+                        double basis_speed) {
   if (keep) memset(keep, 0, sizeof *keep);
   if (result) memset(result, 0, sizeof *result);
   if (levels) memset(levels, 0, n_levels * sizeof *levels);
@@ -318,6 +333,30 @@ static int ensemble_run(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble
       basis[s2] = basis[s];
     }
   }
+  /* the decompositions the caller keeps: computed here (once, as a shared one) so that the
+     scenario uses it and it outlives the run */
+  size_t *kept = keep ? malloc(nl * sizeof *kept) : NULL;
+  if (keep) {
+    keep->n_load_cases = nl;
+    keep->bases = calloc(nl, sizeof *keep->bases);
+    if (!kept || !keep->bases) {
+      free(kept);
+      free(basis);
+      free(d_rms);
+      free(need);
+      free(parts);
+      goto done;
+    }
+  }
+  for (size_t l = 0; kept && l < nl; l++) {
+    kept[l] = ns;
+    if (method != LHD_RESPONSE_COVARIANCE || !(basis_speed > 0.0) || model_status[l]) continue;
+    size_t s = scenario_at_speed(ensemble, slot, &models[l], l, basis_speed);
+    if (s < ns && !basis[s] &&
+        lhd_response_basis_compute(&models[l], ensemble->scenarios[s].speed_m_s, &basis[s]))
+      continue; /* the scenario finds its own failure */
+    kept[l] = s;
+  }
   int team = threads > 0 ? threads : omp_get_max_threads();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(team)
   for (size_t s = 0; s < ns; s++) {
@@ -369,6 +408,13 @@ static int ensemble_run(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble
     }
   }
 
+  for (size_t l = 0; kept && l < nl; l++) { /* handed over: no scenario's to free */
+    if (kept[l] == ns) continue;
+    lhd_response_basis *b = keep->bases[l] = basis[kept[l]];
+    for (size_t s = 0; s < ns; s++)
+      if (basis[s] == b) basis[s] = NULL;
+  }
+  free(kept);
   for (size_t s = 0; s < ns; s++) /* each shared basis once, from the scenario that made it */
     if (basis[s] && !scenario_shares(basis, s)) lhd_response_basis_free(basis[s]);
   free(basis);
@@ -435,7 +481,7 @@ int lhd_ensemble_evaluate(const lhd_vehicle *vehicle, const lhd_ensemble *ensemb
                           enum lhd_response_method method, int threads,
                           lhd_ensemble_result *result) {
   return ensemble_run(vehicle, ensemble, method, threads, NULL, 0, NULL, NULL, NULL, 0, NULL,
-                      result, NULL);
+                      result, NULL, 0.0);
 }
 
 int lhd_ensemble_evaluate_tangent(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
@@ -443,20 +489,20 @@ int lhd_ensemble_evaluate_tangent(const lhd_vehicle *vehicle, const lhd_ensemble
                                   size_t n_params, lhd_output_filter needed, void *user,
                                   lhd_ensemble_result *result) {
   return lhd_ensemble_evaluate_models(vehicle, ensemble, LHD_RESPONSE_COVARIANCE, threads, params,
-                                      n_params, needed, user, result, NULL);
+                                      n_params, needed, user, 0.0, result, NULL);
 }
 
 int lhd_ensemble_evaluate_models(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
                                  enum lhd_response_method method, int threads,
                                  const lhd_ensemble_param *params, size_t n_params,
-                                 lhd_output_filter needed, void *user,
+                                 lhd_output_filter needed, void *user, double basis_speed_m_s,
                                  lhd_ensemble_result *result, lhd_ensemble_models *models) {
   if (result) memset(result, 0, sizeof *result);
   if (models) memset(models, 0, sizeof *models);
   if ((n_params && !params) || (n_params && method != LHD_RESPONSE_COVARIANCE))
     return LHD_EINVAL;
   return ensemble_run(vehicle, ensemble, method, threads, params, n_params, needed, user, NULL, 0,
-                      NULL, result, models);
+                      NULL, result, models, basis_speed_m_s);
 }
 
 int lhd_ensemble_evaluate_road_levels(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
@@ -468,5 +514,5 @@ int lhd_ensemble_evaluate_road_levels(const lhd_vehicle *vehicle, const lhd_ense
   for (size_t k = 0; k < n_levels; k++)
     if (!(road_scale[k] >= 0.0) || !isfinite(road_scale[k])) return LHD_EINVAL;
   return ensemble_run(vehicle, ensemble, method, threads, NULL, 0, NULL, NULL, road_scale,
-                      n_levels, results, NULL, NULL);
+                      n_levels, results, NULL, NULL, 0.0);
 }

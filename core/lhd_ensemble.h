@@ -139,22 +139,26 @@ void lhd_ensemble_result_free(lhd_ensemble_result *result);
  * assemble them again (a design evaluation's model constraints read the same ones):
  * models[l] when assembled[l], and with parameters the perturbed ones, perturbed[2 * (l *
  * n_params + p) + k] (k 0: theta - h, 1: theta + h) when perturbed_assembled[...] is set. A
- * caller may move a model out (clearing its flag). */
+ * caller may move a model out (clearing its flag). bases[l]: the decomposition of load case
+ * l's state matrix at the speed asked for (NULL: no scenario ran it there, or not on the
+ * covariance path), for its damped modes (lhd_modes_add_damped_from). */
 typedef struct {
   size_t n_load_cases, n_params;
   lhd_model *models;                  /* [n_load_cases] */
   unsigned char *assembled;           /* [n_load_cases] */
   lhd_model *perturbed;               /* [2 x n_load_cases x n_params] */
   unsigned char *perturbed_assembled; /* [2 x n_load_cases x n_params] */
+  lhd_response_basis **bases;         /* [n_load_cases] */
 } lhd_ensemble_models;
 
 /* lhd_ensemble_evaluate (n_params 0) or lhd_ensemble_evaluate_tangent (n_params > 0, the
  * covariance path) that also hands over the load cases' models in *models (zeroed first; free
- * with lhd_ensemble_models_free, also after a failure). Errors as those two. */
+ * with lhd_ensemble_models_free, also after a failure), and with basis_speed_m_s > 0 the
+ * decompositions the scenarios that run at that speed used. Errors as those two. */
 int lhd_ensemble_evaluate_models(const lhd_vehicle *vehicle, const lhd_ensemble *ensemble,
                                  enum lhd_response_method method, int threads,
                                  const lhd_ensemble_param *params, size_t n_params,
-                                 lhd_output_filter needed, void *user,
+                                 lhd_output_filter needed, void *user, double basis_speed_m_s,
                                  lhd_ensemble_result *result, lhd_ensemble_models *models);
 
 /* Free the models still flagged and the arrays, and zero *models; NULL is a no-op. */

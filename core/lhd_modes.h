@@ -19,6 +19,7 @@
 
 #include "lhd_error.h"
 #include "lhd_model.h"
+#include "lhd_response.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -76,6 +77,12 @@ int lhd_modes_compute_undamped(const lhd_model *model, lhd_modes *out, lhd_diag 
  * Errors: those of lhd_modes_compute_at, LHD_EINVAL. */
 int lhd_modes_add_damped(const lhd_model *model, double speed_m_s, lhd_modes *modes,
                          lhd_diag *diag);
+/* lhd_modes_add_damped from the model's decomposition at that speed when `basis` (NULL: none)
+ * holds it (lhd_response_basis_compute: the same dgeev, so the same modes) instead of a dgeev
+ * of its own. */
+int lhd_modes_add_damped_from(const lhd_model *model, double speed_m_s,
+                              const lhd_response_basis *basis, lhd_modes *modes,
+                              lhd_diag *diag);
 
 /* Free the arrays of `modes` and zero it; NULL is a no-op. */
 void lhd_modes_free(lhd_modes *modes);

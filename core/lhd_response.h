@@ -72,6 +72,10 @@ typedef struct lhd_response_basis lhd_response_basis;
 int lhd_response_basis_compute(const lhd_model *model, double speed_m_s,
                                lhd_response_basis **out);
 void lhd_response_basis_free(lhd_response_basis *basis);
+/* The decomposition as LAPACK's dgeev of the model's n x n state matrix returned it: wr [n],
+ * wi [n], then vr [n x n] (a complex pair k, k + 1 as the columns re, im) - what
+ * lhd_modes_add_damped_from reads; NULL when the basis is of another order. */
+const double *lhd_response_basis_dgeev(const lhd_response_basis *basis, size_t n);
 
 /* 1 when the model's state matrix depends on the speed (a rolling tyre's slip damper). */
 int lhd_model_speed_dependent(const lhd_model *model);

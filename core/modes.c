@@ -148,7 +148,9 @@ static void relax_owner(const lhd_model *model, const lhd_state_space *ss, const
 
 /* Damped modes and relaxation poles from the state matrix at `speed`, matched to the undamped
  * modes. */
-static int damped_modes(const lhd_model *model, double speed, lhd_modes *modes, lhd_diag *diag) {
+/* basis: NULL, or the state matrix's decomposition (lhd_response_basis_dgeev). */
+static int damped_modes(const lhd_model *model, double speed, const lhd_response_basis *basis,
+                        lhd_modes *modes, lhd_diag *diag) {
   size_t n = model->n, nb = model->n_bodies, nc = model->n_connections;
   lhd_state_space ss;
   int status = lhd_state_space_build(model, speed, &ss);
@@ -176,9 +178,15 @@ static int damped_modes(const lhd_model *model, double speed, lhd_modes *modes, 
       !modes->relax_time_s || !modes->relax_body || !modes->relax_connection)
     goto done;
   status = LHD_ELAPACK;
-  if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'V', (lapack_int)N, ss.A, (lapack_int)N, wr, wi, NULL,
-                    1, vr, (lapack_int)N) != 0)
+  const double *dgeev_out = lhd_response_basis_dgeev(basis, N);
+  if (dgeev_out) {
+    memcpy(wr, dgeev_out, N * sizeof *wr);
+    memcpy(wi, dgeev_out + N, N * sizeof *wi);
+    memcpy(vr, dgeev_out + 2 * N, N * N * sizeof *vr);
+  } else if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'V', (lapack_int)N, ss.A, (lapack_int)N, wr, wi,
+                           NULL, 1, vr, (lapack_int)N) != 0) {
     goto done;
+  }
   double scale = 0.0;
   for (size_t k = 0; k < N; k++) scale = fmax(scale, hypot(wr[k], wi[k]));
   for (size_t k = 0; k < N; k++)
@@ -300,11 +308,17 @@ int lhd_modes_compute_at(const lhd_model *model, double speed_m_s, lhd_modes *ou
 
 int lhd_modes_add_damped(const lhd_model *model, double speed_m_s, lhd_modes *modes,
                          lhd_diag *diag) {
+  return lhd_modes_add_damped_from(model, speed_m_s, NULL, modes, diag);
+}
+
+int lhd_modes_add_damped_from(const lhd_model *model, double speed_m_s,
+                              const lhd_response_basis *basis, lhd_modes *modes,
+                              lhd_diag *diag) {
   if (!model || !modes || modes->n != model->n || !modes->shape || !(speed_m_s > 0.0))
     return LHD_EINVAL;
   if (modes->pole_re) return modes->speed_m_s == speed_m_s ? LHD_OK : LHD_EINVAL; /* there */
   modes->speed_m_s = speed_m_s;
-  int status = damped_modes(model, speed_m_s, modes, diag);
+  int status = damped_modes(model, speed_m_s, basis, modes, diag);
   if (status == LHD_ENOMEM) lhd_diag_set(diag, "out of memory");
   if (status) lhd_modes_free(modes);
   return status;

@@ -507,18 +507,22 @@ typedef struct {
   double complex *lam;     /* [n] eigenvalues */
   double complex *W;       /* [n x n] eigenvectors (columns) */
   double complex *Winv;    /* [n x n] W^-1 */
+  double *dgeev;           /* NULL, or (kept on request) dgeev's own output: wr [n], wi [n],
+                              vr [n x n] */
 } eig_block;
 
 static void eig_block_free(eig_block *b) {
   free(b->lam);
   free(b->W);
   free(b->Winv);
+  free(b->dgeev);
 }
 
-/* Eigen-decomposition of the diagonal block [off, off + n) of the N x N matrix A.
- * Errors: LHD_ENOMEM, LHD_ELAPACK, LHD_EUNSTABLE (an eigenvalue with Re >= 0), LHD_ENUMERIC
- * (defective block). */
-static int eig_block_compute(const double *A, size_t N, size_t off, size_t n, eig_block *b) {
+/* Eigen-decomposition of the diagonal block [off, off + n) of the N x N matrix A; with `keep`
+ * also dgeev's own output in b->dgeev. Errors: LHD_ENOMEM, LHD_ELAPACK, LHD_EUNSTABLE (an
+ * eigenvalue with Re >= 0), LHD_ENUMERIC (defective block). */
+static int eig_block_compute(const double *A, size_t N, size_t off, size_t n, int keep,
+                             eig_block *b) {
   memset(b, 0, sizeof *b);
   b->off = off;
   b->n = n;
@@ -564,6 +568,14 @@ static int eig_block_compute(const double *A, size_t N, size_t off, size_t n, ei
     status = LHD_ENUMERIC;
   else if (LAPACKE_zgetri(LAPACK_COL_MAJOR, (lapack_int)n, b->Winv, (lapack_int)n, ipiv) != 0)
     status = LHD_ELAPACK;
+  if (!status && keep) {
+    if (!(b->dgeev = malloc(n * (n + 2) * sizeof *b->dgeev))) status = LHD_ENOMEM;
+    else {
+      memcpy(b->dgeev, wr, n * sizeof *wr);
+      memcpy(b->dgeev + n, wi, n * sizeof *wi);
+      memcpy(b->dgeev + 2 * n, vr, n * n * sizeof *vr);
+    }
+  }
 done:
   free(a);
   free(vr);
@@ -619,7 +631,7 @@ static int filter_block(const double *A, size_t N, size_t off, size_t n, int w, 
   int status = LHD_OK;
 #pragma omp critical(lhd_response_filter_cache)
   if (!filter_cached[w]) {
-    status = eig_block_compute(A, N, off, n, &filter_cache[w]);
+    status = eig_block_compute(A, N, off, n, 0, &filter_cache[w]);
     if (status) eig_block_free(&filter_cache[w]);
     else filter_cached[w] = 1;
   }
@@ -642,7 +654,7 @@ int lhd_response_basis_compute(const lhd_model *model, double speed_m_s,
   int status = lhd_state_space_build(model, speed_m_s, &vs);
   if (status) return status;
   lhd_response_basis *b = calloc(1, sizeof *b);
-  status = b ? eig_block_compute(vs.A, vs.n_state, 0, vs.n_state, &b->veh) : LHD_ENOMEM;
+  status = b ? eig_block_compute(vs.A, vs.n_state, 0, vs.n_state, 1, &b->veh) : LHD_ENOMEM;
   lhd_state_space_free(&vs);
   if (status) lhd_response_basis_free(b);
   else *out = b;
@@ -653,6 +665,10 @@ void lhd_response_basis_free(lhd_response_basis *b) {
   if (!b) return;
   eig_block_free(&b->veh);
   free(b);
+}
+
+const double *lhd_response_basis_dgeev(const lhd_response_basis *b, size_t n) {
+  return b && b->veh.n == n ? b->veh.dgeev : NULL;
 }
 
 int lhd_model_speed_dependent(const lhd_model *model) {
@@ -674,13 +690,13 @@ static int block_basis_compute(const double *A, size_t N, size_t off_road, size_
     bb->veh = shared->veh;
     bb->veh_shared = 1;
   } else {
-    status = eig_block_compute(A, N, 0, off_road, &bb->veh);
+    status = eig_block_compute(A, N, 0, off_road, 0, &bb->veh);
   }
-  if (!status) status = eig_block_compute(A, N, off_road, G ? nr : 0, &bb->road);
+  if (!status) status = eig_block_compute(A, N, off_road, G ? nr : 0, 0, &bb->road);
   size_t off = off_road;
   for (size_t g = 0; g < G; g++, off += nr) bb->in[bb->n_in++] = (input_block){off, nr, &bb->road};
   for (size_t f = 0; f < nF && !status; f++, off += 2) {
-    status = eig_block_compute(A, N, off, 2, &bb->force[f]);
+    status = eig_block_compute(A, N, off, 2, 0, &bb->force[f]);
     bb->in[bb->n_in++] = (input_block){off, 2, &bb->force[f]};
   }
   bb->n_in_states = off - off_road;
@@ -1561,7 +1577,7 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
   if (!status && !(cond <= BLOCK_COND_MAX)) {
     /* near-defective A: one dgeev of the whole matrix amplifies the rounding less */
     eig_block whole;
-    status = eig_block_compute(sy.ss.A, N, 0, N, &whole);
+    status = eig_block_compute(sy.ss.A, N, 0, N, 0, &whole);
     if (!status) {
       memcpy(V, whole.W, N * N * sizeof *V);
       memcpy(X, whole.Winv, N * N * sizeof *X);

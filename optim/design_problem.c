@@ -380,10 +380,13 @@ typedef struct {
   unsigned char *state;          /* [n] 0 none, 1 model, 2 and its undamped modes, 3 and its
                                     damped modes (at the modes' default speed) */
   size_t n;
+  lhd_response_basis *const *bases; /* [n] or NULL: the models' decompositions at the modes'
+                                       default speed, borrowed (lhd_ensemble_models) */
 } load_cases;
 
 static int load_cases_init(load_cases *lc, const lhd_vehicle *v) {
   lc->v = v;
+  lc->bases = NULL;
   lc->n = v->n_load_cases;
   lc->models = calloc(lc->n, sizeof *lc->models);
   lc->modes = calloc(lc->n, sizeof *lc->modes);
@@ -425,8 +428,8 @@ static int load_case_get(load_cases *lc, size_t l, const lhd_model **model,
       !(status = lhd_modes_compute_undamped(&lc->models[l], &lc->modes[l], diag)))
     lc->state[l] = 2;
   if (!status && modes && damped && lc->state[l] < 3) {
-    status = lhd_modes_add_damped(&lc->models[l], LHD_MODES_DEFAULT_SPEED_M_S, &lc->modes[l],
-                                  diag);
+    status = lhd_modes_add_damped_from(&lc->models[l], LHD_MODES_DEFAULT_SPEED_M_S,
+                                       lc->bases ? lc->bases[l] : NULL, &lc->modes[l], diag);
     lc->state[l] = status ? 1 : 3; /* a failure has freed the modes */
   }
   if (status) return status;
@@ -1102,7 +1105,8 @@ static int evaluate_vehicle(const lhd_design_problem *p, const lhd_vehicle *vp,
   const void *who[2] = {p, &v};
   int status = lhd_ensemble_evaluate_models(&v, ens, t ? LHD_RESPONSE_COVARIANCE : p->method,
                                             p->threads, t ? t->param : NULL, t ? t->n : 0,
-                                            output_needed, (void *)who, &r, &km);
+                                            output_needed, (void *)who,
+                                            LHD_MODES_DEFAULT_SPEED_M_S, &r, &km);
   if (status) {
     lhd_ensemble_models_free(&km);
     return status;
@@ -1110,7 +1114,10 @@ static int evaluate_vehicle(const lhd_design_problem *p, const lhd_vehicle *vp,
   if (t) t->valid = r.tangent_valid;
   load_cases lc;
   int lc_status = load_cases_init(&lc, &v);
-  if (!lc_status && km.n_load_cases == lc.n) load_cases_adopt(&lc, km.models, km.assembled, 1);
+  if (!lc_status && km.n_load_cases == lc.n) {
+    load_cases_adopt(&lc, km.models, km.assembled, 1);
+    lc.bases = km.bases;
+  }
   status = vehicle_values(p, &v, ens, &r, &lc, lc_status, out, t, diag);
   if (!status && t && t->valid && model_constraint_derivatives(p, &lc, &km, t)) t->valid = 0;
   lhd_ensemble_models_free(&km);

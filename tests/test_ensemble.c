@@ -14,6 +14,7 @@
 #include "lhd_ensemble.h"
 #include "lhd_error.h"
 #include "lhd_model.h"
+#include "lhd_modes.h"
 #include "lhd_response.h"
 #include "lhd_road.h"
 #include "lhd_vehicle_file.h"
@@ -343,6 +344,66 @@ static void test_scenario_overrides(void **state) {
   lhd_vehicle_free(&stiff);
 }
 
+/* The models and decompositions lhd_ensemble_evaluate_models hands over (the design problem's
+ * constraints read them instead of their own) equal fresh ones to the bit: the rolling-tyre
+ * R1700G, load case 0 at the modes' default speed and at another, load case 1 at another. */
+static void test_handed_over_models(void **state) {
+  (void)state;
+  char path[512];
+  lhd_vehicle veh;
+  load(bundled_vehicle("r1700g.yaml", path, sizeof path), &veh);
+  assert_true(veh.n_load_cases >= 2);
+  double v0 = LHD_MODES_DEFAULT_SPEED_M_S;
+  lhd_scenario sc[3] = {scenario(0, 'C', 4.0, 1.0), scenario(0, 'C', v0, 2.0),
+                        scenario(1, 'C', 5.0, 1.0)};
+  lhd_ensemble ens = {.scenarios = sc, .n_scenarios = 3};
+  lhd_ensemble_result r, ref;
+  lhd_ensemble_models km;
+  assert_int_equal(lhd_ensemble_evaluate_models(&veh, &ens, LHD_RESPONSE_COVARIANCE, 1, NULL, 0,
+                                                NULL, NULL, v0, &r, &km),
+                   LHD_OK);
+  assert_int_equal(lhd_ensemble_evaluate(&veh, &ens, LHD_RESPONSE_COVARIANCE, 1, &ref), LHD_OK);
+  assert_memory_equal(r.aw_m_s2, ref.aw_m_s2, 3 * sizeof *r.aw_m_s2);
+  assert_memory_equal(r.output_rms, ref.output_rms, 3 * r.n_outputs * sizeof(double));
+  assert_int_equal(km.n_load_cases, veh.n_load_cases);
+  for (size_t l = 0; l < 2; l++) {
+    lhd_model m;
+    assert_int_equal(lhd_model_assemble(&veh, l, &m, NULL), LHD_OK);
+    assert_true(km.assembled[l]);
+    const lhd_model *h = &km.models[l];
+    assert_int_equal(h->n, m.n);
+    assert_memory_equal(h->M, m.M, m.n * m.n * sizeof *m.M);
+    assert_memory_equal(h->K, m.K, m.n * m.n * sizeof *m.K);
+    assert_memory_equal(h->C, m.C, m.n * m.n * sizeof *m.C);
+    assert_memory_equal(h->static_force, m.static_force, 6 * m.n_connections * sizeof(double));
+    /* load case 0 ran at v0: its decomposition there gives the damped modes of a dgeev of
+       their own; load case 1 did not */
+    assert_true(l == 0 ? km.bases[l] != NULL : km.bases[l] == NULL);
+    if (l == 0) /* of this state matrix's order: the modes read it */
+      assert_non_null(lhd_response_basis_dgeev(km.bases[l], m.n_pos + m.n + m.n_series));
+    lhd_modes own, from;
+    assert_int_equal(lhd_modes_compute_undamped(&m, &own, NULL), LHD_OK);
+    assert_int_equal(lhd_modes_compute_undamped(&m, &from, NULL), LHD_OK);
+    assert_int_equal(lhd_modes_add_damped(&m, v0, &own, NULL), LHD_OK);
+    assert_int_equal(lhd_modes_add_damped_from(&m, v0, km.bases[l], &from, NULL), LHD_OK);
+    assert_int_equal(own.n_poles, from.n_poles);
+    assert_int_equal(own.n_relax, from.n_relax);
+    assert_memory_equal(own.pole_re, from.pole_re, own.n_poles * sizeof *own.pole_re);
+    assert_memory_equal(own.pole_im, from.pole_im, own.n_poles * sizeof *own.pole_im);
+    assert_memory_equal(own.damping_ratio, from.damping_ratio, m.n * sizeof *own.damping_ratio);
+    assert_memory_equal(own.damped_freq_hz, from.damped_freq_hz, m.n * sizeof(double));
+    assert_memory_equal(own.relax_time_s, from.relax_time_s, own.n_relax * sizeof(double));
+    lhd_modes_free(&own);
+    lhd_modes_free(&from);
+    lhd_model_free(&m);
+  }
+  lhd_ensemble_models_free(&km);
+  lhd_ensemble_models_free(&km); /* freed and zeroed: again is a no-op */
+  lhd_ensemble_result_free(&r);
+  lhd_ensemble_result_free(&ref);
+  lhd_vehicle_free(&veh);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_a8_hand_aggregation),
@@ -351,6 +412,7 @@ int main(void) {
       cmocka_unit_test(test_force_scale),
       cmocka_unit_test(test_method_used_fallback),
       cmocka_unit_test(test_scenario_overrides),
+      cmocka_unit_test(test_handed_over_models),
   };
   if (enter_scratch_dir()) return 1;
   return cmocka_run_group_tests(tests, NULL, NULL);
