@@ -38,139 +38,6 @@ static const char beam_yaml[] =
     "  - name: empty\n";
 
 /* C = A B, all n x n column-major. */
-static void matmul(size_t n, const double *A, const double *B, double *C) {
-  for (size_t j = 0; j < n; j++)
-    for (size_t i = 0; i < n; i++) {
-      double s = 0.0;
-      for (size_t k = 0; k < n; k++) s += A[i + n * k] * B[k + n * j];
-      C[i + n * j] = s;
-    }
-}
-
-/* E = e^{A d}: Taylor series of A d / 2^s (norm below 1/2), squared s times. */
-static void expm(size_t n, const double *A, double d, double *E) {
-  double norm = 0.0;
-  for (size_t i = 0; i < n * n; i++) norm = fmax(norm, fabs(A[i] * d));
-  norm *= (double)n;
-  int s = 0;
-  while (norm > 0.5) norm /= 2.0, s++;
-  double scale = d / pow(2.0, s);
-  double *term = malloc(n * n * sizeof *term), *next = malloc(n * n * sizeof *next);
-  double *Ad = malloc(n * n * sizeof *Ad);
-  assert_non_null(term);
-  assert_non_null(next);
-  assert_non_null(Ad);
-  for (size_t i = 0; i < n * n; i++) {
-    Ad[i] = A[i] * scale;
-    term[i] = E[i] = i % (n + 1) == 0 ? 1.0 : 0.0;
-  }
-  for (int k = 1; k <= 24; k++) {
-    matmul(n, term, Ad, next);
-    for (size_t i = 0; i < n * n; i++) E[i] += (term[i] = next[i] / k);
-  }
-  for (int q = 0; q < s; q++) {
-    matmul(n, E, E, next);
-    memcpy(E, next, n * n * sizeof *E);
-  }
-  free(term);
-  free(next);
-  free(Ad);
-}
-
-static void test_covariance_by_kronecker(void **state) {
-  (void)state;
-  write_text_file("beam.yaml", beam_yaml);
-  lhd_vehicle veh;
-  lhd_diag msg;
-  assert_int_equal(lhd_vehicle_file_load("beam.yaml", &veh, &msg), LHD_OK);
-  lhd_model m;
-  assert_int_equal(lhd_model_assemble(&veh, 0, &m, NULL), LHD_OK);
-  lhd_output *outs;
-  size_t no;
-  assert_int_equal(lhd_response_outputs(&veh, &m, &outs, &no), LHD_OK);
-  lhd_road road;
-  assert_int_equal(lhd_road_iso8608('C', &road), LHD_OK);
-  lhd_response_input in = {.speed_m_s = 3.0, .road = &road};
-  lhd_response_system sys;
-  assert_int_equal(lhd_response_system_build(&veh, &m, outs, no, &in, &sys), LHD_OK);
-  size_t N = sys.n_states, nn = sys.n_noises, ny = sys.n_rows, G = sys.n_groups;
-  assert_int_equal(ny, 3 + no);
-  assert_int_equal(G, 2);                 /* the two axles, 2.7 m apart */
-  assert_int_equal(nn, 2 * G + 1);        /* two road components per group, one force */
-  assert_close(sys.group_delay_s[1] - sys.group_delay_s[0], 2.7 / 3.0, 1e-12);
-  /* Q = sum_g B_g B_g^T + B_F B_F^T + sum_{tau_h > tau_g} (E B_g B_h^T + its transpose) */
-  double *Q = calloc(N * N, sizeof *Q), *E = malloc(N * N * sizeof *E);
-  assert_non_null(Q);
-  assert_non_null(E);
-  for (size_t k = 0; k < nn; k++)
-    for (size_t j = 0; j < N; j++)
-      for (size_t i = 0; i < N; i++) Q[i + N * j] += sys.B[i + N * k] * sys.B[j + N * k];
-  for (size_t g = 0; g < G; g++)
-    for (size_t h = 0; h < G; h++) {
-      double d = sys.group_delay_s[h] - sys.group_delay_s[g];
-      if (!(d > 0.0)) continue;
-      expm(N, sys.A, d, E);
-      for (size_t k = 0; k < 2; k++)
-        for (size_t j = 0; j < N; j++)
-          for (size_t i = 0; i < N; i++) {
-            double eb = 0.0; /* (E B_g)_i */
-            for (size_t l = 0; l < N; l++) eb += E[i + N * l] * sys.B[l + N * (2 * g + k)];
-            double c = eb * sys.B[j + N * (2 * h + k)];
-            Q[i + N * j] += c;
-            Q[j + N * i] += c;
-          }
-    }
-  /* (I (x) A + A (x) I) vec X = -vec Q */
-  size_t NN = N * N;
-  double *K = calloc(NN * NN, sizeof *K), *x = malloc(NN * sizeof *x);
-  lapack_int *piv = malloc(NN * sizeof *piv);
-  assert_non_null(K);
-  assert_non_null(x);
-  assert_non_null(piv);
-  for (size_t j = 0; j < N; j++)
-    for (size_t i = 0; i < N; i++) {
-      size_t row = i + N * j; /* X_ij */
-      for (size_t k = 0; k < N; k++) {
-        K[row + NN * (k + N * j)] += sys.A[i + N * k]; /* (A X)_ij */
-        K[row + NN * (i + N * k)] += sys.A[j + N * k]; /* (X A^T)_ij */
-      }
-      x[row] = -Q[row];
-    }
-  assert_int_equal(LAPACKE_dgesv(LAPACK_COL_MAJOR, (lapack_int)NN, 1, K, (lapack_int)NN, piv, x,
-                                 (lapack_int)NN),
-                   0);
-  double *rms = malloc(no * sizeof *rms);
-  assert_non_null(rms);
-  lhd_response_result r = {.output_rms = rms};
-  assert_int_equal(lhd_response_evaluate(&veh, &m, outs, no, &in, LHD_RESPONSE_COVARIANCE, &r),
-                   LHD_OK);
-  assert_int_equal(r.grid_points, 0);
-  for (size_t y = 0; y < ny; y++) {
-    double var = 0.0;
-    for (size_t j = 0; j < N; j++)
-      for (size_t i = 0; i < N; i++) var += sys.C[y + ny * i] * x[i + N * j] * sys.C[y + ny * j];
-    double ours = y < 3 ? r.aw_m_s2[y] : rms[y - 3];
-    if (y == 1) { /* no lateral motion of the beam */
-      assert_true(fabs(var) <= 1e-20 && ours <= 1e-10);
-      continue;
-    }
-    assert_true(ours > 0.0);
-    assert_close(sqrt(var), ours, 1e-9);
-  }
-  free(rms);
-  free(K);
-  free(x);
-  free(piv);
-  free(Q);
-  free(E);
-  lhd_response_system_free(&sys);
-  lhd_response_system_free(&sys); /* freed and zeroed: again is a no-op */
-  free(outs);
-  lhd_model_free(&m);
-  lhd_vehicle_free(&veh);
-}
-
-/* C = A B, all n x n column-major, complex. */
 static void zmatmul(size_t n, const double complex *A, const double complex *B,
                     double complex *C) {
   for (size_t j = 0; j < n; j++)
@@ -181,7 +48,7 @@ static void zmatmul(size_t n, const double complex *A, const double complex *B,
     }
 }
 
-/* E = e^{A d} for complex A, as expm. */
+/* E = e^{A d}: Taylor series of A d / 2^s (norm below 1/2), squared s times. */
 static void zexpm(size_t n, const double complex *A, double d, double complex *E) {
   double norm = 0.0;
   for (size_t i = 0; i < n * n; i++) norm = fmax(norm, cabs(A[i] * d));
@@ -207,8 +74,9 @@ static void zexpm(size_t n, const double complex *A, double d, double complex *E
 }
 
 /* The variances C X C^T of the system (A, B, C) of `sys`'s shape and delays, all complex: the
- * Kronecker solve of test_covariance_by_kronecker (transposes, not conjugates: analytic in the
- * matrices' entries). */
+ * Lyapunov equations as one Kronecker-product system with Q = sum_g B_g B_g^T + B_F B_F^T +
+ * sum_{tau_h > tau_g} (E B_g B_h^T + its transpose), E = e^{A (tau_h - tau_g)} (transposes, not
+ * conjugates: analytic in the matrices' entries, for the complex step). */
 static void kronecker_variances(const lhd_response_system *sys, const double complex *A,
                                 const double complex *B, const double complex *C,
                                 double complex *var) {
@@ -259,6 +127,72 @@ static void kronecker_variances(const lhd_response_system *sys, const double com
   free(piv);
 }
 
+/* The beam's model (load case 0), its outputs, the input at 3 m/s on a class C road and the
+ * exported system. */
+static void beam_system(const lhd_vehicle *veh, lhd_model *m, lhd_output **outs, size_t *no,
+                        lhd_road *road, lhd_response_input *in, lhd_response_system *sys) {
+  assert_int_equal(lhd_model_assemble(veh, 0, m, NULL), LHD_OK);
+  assert_int_equal(lhd_response_outputs(veh, m, outs, no), LHD_OK);
+  assert_int_equal(lhd_road_iso8608('C', road), LHD_OK);
+  *in = (lhd_response_input){.speed_m_s = 3.0, .road = road};
+  assert_int_equal(lhd_response_system_build(veh, m, *outs, *no, in, sys), LHD_OK);
+}
+
+static void test_covariance_by_kronecker(void **state) {
+  (void)state;
+  write_text_file("beam.yaml", beam_yaml);
+  lhd_vehicle veh;
+  lhd_diag msg;
+  assert_int_equal(lhd_vehicle_file_load("beam.yaml", &veh, &msg), LHD_OK);
+  lhd_model m;
+  lhd_output *outs;
+  size_t no;
+  lhd_road road;
+  lhd_response_input in;
+  lhd_response_system sys;
+  beam_system(&veh, &m, &outs, &no, &road, &in, &sys);
+  size_t N = sys.n_states, nn = sys.n_noises, ny = sys.n_rows, G = sys.n_groups;
+  assert_int_equal(ny, 3 + no);
+  assert_int_equal(G, 2);                 /* the two axles, 2.7 m apart */
+  assert_int_equal(nn, 2 * G + 1);        /* two road components per group, one force */
+  assert_close(sys.group_delay_s[1] - sys.group_delay_s[0], 2.7 / 3.0, 1e-12);
+  /* Q = sum_g B_g B_g^T + B_F B_F^T + sum_{tau_h > tau_g} (E B_g B_h^T + its transpose), then
+   * (I (x) A + A (x) I) vec X = -vec Q: in complex arithmetic with zero imaginary parts */
+  double complex *A = malloc(N * N * sizeof *A), *B = malloc(N * nn * sizeof *B);
+  double complex *C = malloc(ny * N * sizeof *C), *cvar = malloc(ny * sizeof *cvar);
+  assert_true(A && B && C && cvar);
+  for (size_t i = 0; i < N * N; i++) A[i] = sys.A[i];
+  for (size_t i = 0; i < N * nn; i++) B[i] = sys.B[i];
+  for (size_t i = 0; i < ny * N; i++) C[i] = sys.C[i];
+  kronecker_variances(&sys, A, B, C, cvar);
+  double *rms = malloc(no * sizeof *rms);
+  assert_non_null(rms);
+  lhd_response_result r = {.output_rms = rms};
+  assert_int_equal(lhd_response_evaluate(&veh, &m, outs, no, &in, LHD_RESPONSE_COVARIANCE, &r),
+                   LHD_OK);
+  assert_int_equal(r.grid_points, 0);
+  for (size_t y = 0; y < ny; y++) {
+    double var = creal(cvar[y]);
+    double ours = y < 3 ? r.aw_m_s2[y] : rms[y - 3];
+    if (y == 1) { /* no lateral motion of the beam */
+      assert_true(fabs(var) <= 1e-20 && ours <= 1e-10);
+      continue;
+    }
+    assert_true(ours > 0.0);
+    assert_close(sqrt(var), ours, 1e-9);
+  }
+  free(rms);
+  free(A);
+  free(B);
+  free(C);
+  free(cvar);
+  lhd_response_system_free(&sys);
+  lhd_response_system_free(&sys); /* freed and zeroed: again is a no-op */
+  free(outs);
+  lhd_model_free(&m);
+  lhd_vehicle_free(&veh);
+}
+
 /* lhd_response_tangent's derivatives of the beam's r.m.s. values with respect to the front
  * spring's kz against the complex step of the Kronecker solve along the same direction (the
  * tangent's low-rank factors, conjugate-pair real forms and divided differences against a
@@ -274,17 +208,14 @@ static void test_tangent_by_complex_step(void **state) {
   assert_int_equal(lhd_vehicle_param_set(&lo, "front.kz", kz - h), LHD_OK);
   assert_int_equal(lhd_vehicle_param_set(&hi, "front.kz", kz + h), LHD_OK);
   lhd_model m, mlo, mhi;
-  assert_int_equal(lhd_model_assemble(&veh, 0, &m, NULL), LHD_OK);
-  assert_int_equal(lhd_model_assemble(&lo, 0, &mlo, NULL), LHD_OK);
-  assert_int_equal(lhd_model_assemble(&hi, 0, &mhi, NULL), LHD_OK);
   lhd_output *outs;
   size_t no;
-  assert_int_equal(lhd_response_outputs(&veh, &m, &outs, &no), LHD_OK);
   lhd_road road;
-  assert_int_equal(lhd_road_iso8608('C', &road), LHD_OK);
-  lhd_response_input in = {.speed_m_s = 3.0, .road = &road};
+  lhd_response_input in;
   lhd_response_system sys, slo, shi;
-  assert_int_equal(lhd_response_system_build(&veh, &m, outs, no, &in, &sys), LHD_OK);
+  beam_system(&veh, &m, &outs, &no, &road, &in, &sys);
+  assert_int_equal(lhd_model_assemble(&lo, 0, &mlo, NULL), LHD_OK);
+  assert_int_equal(lhd_model_assemble(&hi, 0, &mhi, NULL), LHD_OK);
   assert_int_equal(lhd_response_system_build(&lo, &mlo, outs, no, &in, &slo), LHD_OK);
   assert_int_equal(lhd_response_system_build(&hi, &mhi, outs, no, &in, &shi), LHD_OK);
   size_t N = sys.n_states, nn = sys.n_noises, ny = sys.n_rows;
