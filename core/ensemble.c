@@ -133,8 +133,8 @@ void lhd_ensemble_models_free(lhd_ensemble_models *models) {
   if (!models) return;
   for (size_t l = 0; models->assembled && l < models->n_load_cases; l++)
     if (models->assembled[l]) lhd_model_free(&models->models[l]);
-  for (size_t t = 0; models->perturbed_assembled && t < 2 * models->n_load_cases * models->n_params;
-       t++)
+  size_t nt = 2 * models->n_load_cases * models->n_params;
+  for (size_t t = 0; models->perturbed_assembled && t < nt; t++)
     if (models->perturbed_assembled[t]) lhd_model_free(&models->perturbed[t]);
   free(models->models);
   free(models->assembled);

@@ -1218,7 +1218,8 @@ static void real_bilinear(size_t N, const unsigned char *kind, const double comp
     }
 }
 
-static double ddot_plain(size_t N, const double *u, const double *w) {
+/* sum_i u_i w_i, real */
+static double rdot(size_t N, const double *u, const double *w) {
   double s = 0.0;
   for (size_t i = 0; i < N; i++) s += u[i] * w[i];
   return s;
@@ -1434,14 +1435,14 @@ static int covariance_tangent(const cov_solution *so, const lhd_output *outs, si
       cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)N, (int)nv, (int)N, 1.0, Kh,
                   (int)N, Rh, (int)N, 0.0, KRh, (int)N);
       for (size_t v = 0; v < nv; v++)
-        dvar[v % nyl] += 2.0 * ddot_plain(N, Lh + N * v, KRh + N * v);
+        dvar[v % nyl] += 2.0 * rdot(N, Lh + N * v, KRh + N * v);
       for (size_t q = 0; q < np; q++) {
         real_coordinates(N, kind, PL + N * nyl * q, nyl, PLh);
         real_coordinates(N, kind, PR + N * nyl * q, nyl, PRh);
         cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)N, (int)nyl, (int)N, 1.0,
                     Phih + NN * q, (int)N, PRh, (int)N, 0.0, KRh, (int)N);
         for (size_t l = 0; l < nyl; l++)
-          dvar[l] += 2.0 * ddot_plain(N, PLh + N * l, KRh + N * l);
+          dvar[l] += 2.0 * rdot(N, PLh + N * l, KRh + N * l);
       }
     }
     /* the noises' inputs: b = Ui B moves by Ui dB */
@@ -1522,7 +1523,8 @@ static void part_variances(size_t N, size_t ny, const double complex *lam,
   cblas_zgemm(CblasColMajor, CblasNoTrans, CblasConjTrans, (int)N, (int)N, (int)nc, &one, L2,
               (int)N, R2, (int)N, &zero, P, (int)N);
   for (size_t j = 0; j < N; j++)
-    for (size_t i = j; i < N; i++) P[i + N * j] = cmul(P[i + N * j], lyapunov_kernel(lam[i], lam[j]));
+    for (size_t i = j; i < N; i++)
+      P[i + N * j] = cmul(P[i + N * j], lyapunov_kernel(lam[i], lam[j]));
   cblas_zhemm(CblasColMajor, CblasRight, CblasLower, (int)ny, (int)N, &one, P, (int)N, Ct,
               (int)ny, &zero, Tm, (int)ny);
   for (size_t y = 0; y < ny; y++) {
