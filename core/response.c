@@ -507,18 +507,22 @@ typedef struct {
   double complex *lam;     /* [n] eigenvalues */
   double complex *W;       /* [n x n] eigenvectors (columns) */
   double complex *Winv;    /* [n x n] W^-1 */
+  double *dgeev;           /* NULL, or (kept on request) dgeev's own output: wr [n], wi [n],
+                              vr [n x n] */
 } eig_block;
 
 static void eig_block_free(eig_block *b) {
   free(b->lam);
   free(b->W);
   free(b->Winv);
+  free(b->dgeev);
 }
 
-/* Eigen-decomposition of the diagonal block [off, off + n) of the N x N matrix A.
- * Errors: LHD_ENOMEM, LHD_ELAPACK, LHD_EUNSTABLE (an eigenvalue with Re >= 0), LHD_ENUMERIC
- * (defective block). */
-static int eig_block_compute(const double *A, size_t N, size_t off, size_t n, eig_block *b) {
+/* Eigen-decomposition of the diagonal block [off, off + n) of the N x N matrix A; with `keep`
+ * also dgeev's own output in b->dgeev. Errors: LHD_ENOMEM, LHD_ELAPACK, LHD_EUNSTABLE (an
+ * eigenvalue with Re >= 0), LHD_ENUMERIC (defective block). */
+static int eig_block_compute(const double *A, size_t N, size_t off, size_t n, int keep,
+                             eig_block *b) {
   memset(b, 0, sizeof *b);
   b->off = off;
   b->n = n;
@@ -564,6 +568,14 @@ static int eig_block_compute(const double *A, size_t N, size_t off, size_t n, ei
     status = LHD_ENUMERIC;
   else if (LAPACKE_zgetri(LAPACK_COL_MAJOR, (lapack_int)n, b->Winv, (lapack_int)n, ipiv) != 0)
     status = LHD_ELAPACK;
+  if (!status && keep) {
+    if (!(b->dgeev = malloc(n * (n + 2) * sizeof *b->dgeev))) status = LHD_ENOMEM;
+    else {
+      memcpy(b->dgeev, wr, n * sizeof *wr);
+      memcpy(b->dgeev + n, wi, n * sizeof *wi);
+      memcpy(b->dgeev + 2 * n, vr, n * n * sizeof *vr);
+    }
+  }
 done:
   free(a);
   free(vr);
@@ -619,7 +631,7 @@ static int filter_block(const double *A, size_t N, size_t off, size_t n, int w, 
   int status = LHD_OK;
 #pragma omp critical(lhd_response_filter_cache)
   if (!filter_cached[w]) {
-    status = eig_block_compute(A, N, off, n, &filter_cache[w]);
+    status = eig_block_compute(A, N, off, n, 0, &filter_cache[w]);
     if (status) eig_block_free(&filter_cache[w]);
     else filter_cached[w] = 1;
   }
@@ -642,7 +654,7 @@ int lhd_response_basis_compute(const lhd_model *model, double speed_m_s,
   int status = lhd_state_space_build(model, speed_m_s, &vs);
   if (status) return status;
   lhd_response_basis *b = calloc(1, sizeof *b);
-  status = b ? eig_block_compute(vs.A, vs.n_state, 0, vs.n_state, &b->veh) : LHD_ENOMEM;
+  status = b ? eig_block_compute(vs.A, vs.n_state, 0, vs.n_state, 1, &b->veh) : LHD_ENOMEM;
   lhd_state_space_free(&vs);
   if (status) lhd_response_basis_free(b);
   else *out = b;
@@ -653,6 +665,10 @@ void lhd_response_basis_free(lhd_response_basis *b) {
   if (!b) return;
   eig_block_free(&b->veh);
   free(b);
+}
+
+const double *lhd_response_basis_dgeev(const lhd_response_basis *b, size_t n) {
+  return b && b->veh.n == n ? b->veh.dgeev : NULL;
 }
 
 int lhd_model_speed_dependent(const lhd_model *model) {
@@ -674,13 +690,13 @@ static int block_basis_compute(const double *A, size_t N, size_t off_road, size_
     bb->veh = shared->veh;
     bb->veh_shared = 1;
   } else {
-    status = eig_block_compute(A, N, 0, off_road, &bb->veh);
+    status = eig_block_compute(A, N, 0, off_road, 0, &bb->veh);
   }
-  if (!status) status = eig_block_compute(A, N, off_road, G ? nr : 0, &bb->road);
+  if (!status) status = eig_block_compute(A, N, off_road, G ? nr : 0, 0, &bb->road);
   size_t off = off_road;
   for (size_t g = 0; g < G; g++, off += nr) bb->in[bb->n_in++] = (input_block){off, nr, &bb->road};
   for (size_t f = 0; f < nF && !status; f++, off += 2) {
-    status = eig_block_compute(A, N, off, 2, &bb->force[f]);
+    status = eig_block_compute(A, N, off, 2, 0, &bb->force[f]);
     bb->in[bb->n_in++] = (input_block){off, 2, &bb->force[f]};
   }
   bb->n_in_states = off - off_road;
@@ -1049,9 +1065,31 @@ done:
  * E = sum_r alpha_r beta_r^T each term is a bilinear form u^T K v or u^T Phi v: O(N^2) per
  * rank, output and term instead of products of N x N matrices. */
 
+/* a b as C computes it for finite a and b (the same bits), without Annex G's recovery of
+ * infinite parts when the result is NaN (a branch and a call to libgcc per product): the hot
+ * loops of the covariance path multiply finite numbers only, and this one vectorizes. */
+static inline double complex cmul(double complex a, double complex b) {
+  return CMPLX(creal(a) * creal(b) - cimag(a) * cimag(b),
+               creal(a) * cimag(b) + cimag(a) * creal(b));
+}
+
+/* The Lyapunov kernel -1 / (li + conj lj) in the eigenbasis, the division written out (the
+ * denominator's real part is below 0: the library's complex division, with its scaling for
+ * extreme magnitudes, is not needed and was a tenth of the tangent's set-up). */
+static double complex lyapunov_kernel(double complex li, double complex lj) {
+  double dr = creal(li) + creal(lj), di = cimag(li) - cimag(lj);
+  return -(dr - I * di) / (dr * dr + di * di);
+}
+
+/* A residual entry below this fraction of the first pivot is rounding of the difference dA of
+ * two perturbed systems, not a rank of it. */
+#define LOW_RANK_DROP 1e-10
+
 /* Rank factors of a real N x N matrix dA: dA = sum_r a_r b_r^T (r < *rank), a and b [N x N]
- * column r; singular values below 1e-10 of the largest are rounding of the difference and are
- * dropped. Errors: LHD_ENOMEM, LHD_ELAPACK. */
+ * column r, by Gaussian elimination with complete pivoting on its nonzero rows and columns
+ * (a cross approximation: exact after rank(dA) steps, O(rows x cols) work per rank, against a
+ * full SVD of the block); it stops when the largest residual entry falls below LOW_RANK_DROP of
+ * the first pivot. Errors: LHD_ENOMEM. */
 static int low_rank(const double *dA, size_t N, double *a, double *b, size_t *rank) {
   *rank = 0;
   size_t *rows = malloc(2 * N * sizeof *rows), *cols = rows + N, nr = 0, nc = 0;
@@ -1065,46 +1103,124 @@ static int low_rank(const double *dA, size_t N, double *a, double *b, size_t *ra
     if (row) rows[nr++] = i;
     if (col) cols[nc++] = i;
   }
-  if (!nr || !nc) {
-    free(rows);
-    return LHD_OK;
-  }
-  size_t k = nr < nc ? nr : nc;
-  double *m = malloc((nr * nc + nr * k + k * nc + k) * sizeof *m);
+  double *m = malloc((nr * nc + nr + nc + 1) * sizeof *m);
   if (!m) {
     free(rows);
     return LHD_ENOMEM;
   }
-  double *u = m + nr * nc, *vt = u + nr * k, *sv = vt + k * nc;
+  double *u = m + nr * nc, *w = u + nr; /* the pivot's column and its row over the pivot */
   for (size_t j = 0; j < nc; j++)
     for (size_t i = 0; i < nr; i++) m[i + nr * j] = dA[rows[i] + N * cols[j]];
-  int status = LAPACKE_dgesdd(LAPACK_COL_MAJOR, 'S', (lapack_int)nr, (lapack_int)nc, m,
-                              (lapack_int)nr, sv, u, (lapack_int)nr, vt, (lapack_int)k)
-                   ? LHD_ELAPACK
-                   : LHD_OK;
-  for (size_t r = 0; !status && r < k && sv[r] > 1e-10 * sv[0]; r++, (*rank)++) {
+  size_t k = nr < nc ? nr : nc;
+  double first = 0.0;
+  for (size_t r = 0; r < k; r++) {
+    size_t pi = 0, pj = 0;
+    double big = 0.0;
+    for (size_t j = 0; j < nc; j++)
+      for (size_t i = 0; i < nr; i++)
+        if (fabs(m[i + nr * j]) > big) big = fabs(m[i + nr * j]), pi = i, pj = j;
+    if (r == 0) first = big;
+    if (!(big > LOW_RANK_DROP * first)) break;
+    double pivot = m[pi + nr * pj];
+    for (size_t i = 0; i < nr; i++) u[i] = m[i + nr * pj];
+    for (size_t j = 0; j < nc; j++) w[j] = m[pi + nr * j] / pivot;
+    for (size_t j = 0; j < nc; j++)
+      for (size_t i = 0; i < nr; i++) m[i + nr * j] -= u[i] * w[j];
     memset(a + N * r, 0, N * sizeof *a);
     memset(b + N * r, 0, N * sizeof *b);
-    for (size_t i = 0; i < nr; i++) a[rows[i] + N * r] = sv[r] * u[i + nr * r];
-    for (size_t j = 0; j < nc; j++) b[cols[j] + N * r] = vt[r + k * j];
+    for (size_t i = 0; i < nr; i++) a[rows[i] + N * r] = u[i];
+    for (size_t j = 0; j < nc; j++) b[cols[j] + N * r] = w[j];
+    (*rank)++;
   }
   free(m);
   free(rows);
-  return status;
+  return LHD_OK;
 }
 
 /* The divided difference (e^{a d} - e^{b d}) / (a - b) from ea = e^{a d}, eb = e^{b d}; near
- * a = b, where it cancels, ea d (e^x - 1) / x with x = (b - a) d by its series. */
+ * a = b, where it cancels (|x| < 1e-4), ea d (e^x - 1) / x with x = (b - a) d by its series.
+ * The division is written out: a - b is then at least 1e-4 / d, no scaling is needed. */
 static double complex exp_divided_difference(double complex a, double complex b, double d,
                                              double complex ea, double complex eb) {
   double complex x = (b - a) * d;
-  if (cabs(x) < 1e-4) return ea * d * (1.0 + x / 2.0 + x * x / 6.0);
-  return (ea - eb) / (a - b);
+  double x2 = creal(x) * creal(x) + cimag(x) * cimag(x);
+  if (x2 < 1e-8) return ea * d * (1.0 + x / 2.0 + x * x / 6.0);
+  double complex h = a - b;
+  return (ea - eb) * conj(h) / (creal(h) * creal(h) + cimag(h) * cimag(h));
 }
 
 /* sum_i u_i w_i */
 static double complex zdot(size_t N, const double complex *u, const double complex *w) {
   double complex s = 0.0;
+  for (size_t i = 0; i < N; i++) s += cmul(u[i], w[i]);
+  return s;
+}
+
+/* The eigenbasis' conjugate pairs, as the blocks' dgeev gives them: kind[k] 1 for the first of a
+ * pair (Im > 0, its conjugate at k + 1), 2 for the second, 0 for a real eigenvalue. Returns 0
+ * when the eigenvalues do not come so. */
+static int conjugate_pairs(size_t N, const double complex *lam, unsigned char *kind) {
+  for (size_t k = 0; k < N; k++) {
+    kind[k] = 0;
+    if (cimag(lam[k]) == 0.0) continue;
+    if (!(cimag(lam[k]) > 0.0) || k + 1 >= N || lam[k + 1] != conj(lam[k])) return 0;
+    kind[k] = 1;
+    kind[++k] = 2;
+  }
+  return 1;
+}
+
+/* The real coordinates uh of m conjugate-symmetric vectors u (columns of N; u at a pair's second
+ * index the conjugate of u at its first): u = Q uh, Q = [1 i; 1 -i] on a pair, 1 on a real
+ * eigenvalue (a pair's two entries averaged against rounding). */
+static void real_coordinates(size_t N, const unsigned char *kind, const double complex *u,
+                             size_t m, double *uh) {
+  for (size_t c = 0; c < m; c++) {
+    const double complex *x = u + N * c;
+    double *y = uh + N * c;
+    for (size_t k = 0; k < N; k++) {
+      if (!kind[k]) {
+        y[k] = creal(x[k]);
+        continue;
+      }
+      y[k] = 0.5 * (creal(x[k]) + creal(x[k + 1]));
+      y[k + 1] = 0.5 * (cimag(x[k]) - cimag(x[k + 1]));
+      k++;
+    }
+  }
+}
+
+/* The real N x N matrix Mh = Q^T M Q of a pair-symmetric M (M at two indices' partners the
+ * conjugate of M at them, as the kernel K and the divided differences Phi of a real matrix'
+ * eigenvalues): u^T M v = uh^T Mh vh for conjugate-symmetric u and v, a real product of a
+ * quarter of the complex one's work. T: [N x N] work. */
+static void real_bilinear(size_t N, const unsigned char *kind, const double complex *M,
+                          double complex *T, double *Mh) {
+  for (size_t j = 0; j < N; j++) { /* T = M Q */
+    const double complex *m0 = M + N * j, *m1 = m0 + N;
+    if (!kind[j]) {
+      memcpy(T + N * j, m0, N * sizeof *T);
+      continue;
+    }
+    for (size_t i = 0; i < N; i++) {
+      double complex d = m0[i] - m1[i];
+      T[i + N * j] = m0[i] + m1[i];
+      T[i + N * (j + 1)] = CMPLX(-cimag(d), creal(d)); /* i d */
+    }
+    j++;
+  }
+  for (size_t j = 0; j < N; j++) /* Mh = Re(Q^T T) */
+    for (size_t i = 0; i < N; i++) {
+      const double complex *t = T + i + N * j;
+      Mh[i + N * j] = kind[i] == 0   ? creal(t[0])
+                      : kind[i] == 1 ? creal(t[0]) + creal(t[1])
+                                     : cimag(t[0]) - cimag(t[-1]);
+    }
+}
+
+/* sum_i u_i w_i, real */
+static double rdot(size_t N, const double *u, const double *w) {
+  double s = 0.0;
   for (size_t i = 0; i < N; i++) s += u[i] * w[i];
   return s;
 }
@@ -1154,7 +1270,7 @@ typedef struct {
 
 /* d rms / d theta of the outputs `need` marks (NULL: all; the others get 0) for each
  * parameter: d_rms[p * ny + y]. Errors: LHD_ENOMEM, LHD_EINVAL (a perturbed model of another
- * size), LHD_ELAPACK, and those of building the perturbed systems. */
+ * size) and those of building the perturbed systems. */
 static int covariance_tangent(const cov_solution *so, const lhd_output *outs, size_t n_out,
                               const lhd_response_input *in, const lhd_response_param *params,
                               size_t n_params, const unsigned char *need, double *d_rms) {
@@ -1179,34 +1295,46 @@ static int covariance_tangent(const cov_solution *so, const lhd_output *outs, si
   size_t nv = nyl * (1 + 2 * np); /* vectors per rank through K */
   size_t total = NN * (2 + 2 * np) /* K, S, X and Phi per pair */ + N * np /* e per pair */ +
                  N * nyl * (1 + np) /* c, w per pair */ + 2 * N * nv /* K-form vectors */ +
-                 2 * N * nyl * np /* Phi-form vectors */ + N * nv /* products */ + 5 * N;
+                 2 * N * nyl * np /* Phi-form vectors */ + 5 * N;
   double complex *wsp = malloc(total * sizeof *wsp);
   double *psi = malloc(N * nyl * sizeof *psi), *dvar = malloc(nyl * sizeof *dvar);
   double *dA = malloc(NN * sizeof *dA), *ra = malloc(2 * NN * sizeof *ra), *rb = ra + NN;
   double *dB = malloc(N * nn * sizeof *dB), *dC = malloc(ny * N * sizeof *dC);
-  int status = yl && wsp && psi && dvar && dA && ra && dB && dC ? LHD_OK : LHD_ENOMEM;
+  /* the real forms: Kh, Phih per pair, the K- and Phi-form vectors' real coordinates, their
+   * products; the conjugate pairs and a complex N x N work matrix */
+  double *rsp = malloc((NN * (1 + np) + 3 * N * nv + 2 * N * nyl + 1) * sizeof *rsp);
+  unsigned char *kind = malloc(N);
+  double complex *Tw = malloc(NN * sizeof *Tw);
+  int status = yl && wsp && psi && dvar && dA && ra && dB && dC && rsp && kind && Tw
+                   ? LHD_OK
+                   : LHD_ENOMEM;
+  if (!status && !conjugate_pairs(N, lam, kind)) status = LHD_ENUMERIC;
   if (status) goto done;
+  double *Kh = rsp, *Phih = Kh + NN, *Lh = Phih + NN * np, *Rh = Lh + N * nv, *KRh = Rh + N * nv;
+  double *PLh = KRh + N * nv, *PRh = PLh + N * nyl;
   double complex *K = wsp, *S = K + NN, *X = S + NN, *Phi = X + NN * np, *E = Phi + NN * np;
   double complex *C = E + N * np, *W = C + N * nyl, *Lv = W + N * nyl * np, *Rv = Lv + N * nv;
   double complex *PL = Rv + N * nv, *PR = PL + N * nyl * np, *al = PR + N * nyl * np;
-  double complex *be = al + N, *t1 = be + N, *t2 = t1 + N, *db = t2 + N, *KRv = db + N;
+  double complex *be = al + N, *t1 = be + N, *t2 = t1 + N, *db = t2 + N;
   for (size_t j = 0; j < N; j++)
-    for (size_t i = 0; i < N; i++) K[i + N * j] = -1.0 / (lam[i] + conj(lam[j]));
+    for (size_t i = 0; i < N; i++) K[i + N * j] = lyapunov_kernel(lam[i], lam[j]);
   /* S = K o (b b^H) over every noise; X_pair = K o (b_g b_h^H) over the pair's two noises */
   cblas_zgemm(CblasColMajor, CblasNoTrans, CblasConjTrans, (int)N, (int)N, (int)nn, &one, Bt,
               (int)N, Bt, (int)N, &zero, S, (int)N);
-  for (size_t i = 0; i < NN; i++) S[i] *= K[i];
+  for (size_t i = 0; i < NN; i++) S[i] = cmul(S[i], K[i]);
   for (size_t q = 0; q < np; q++) {
     double complex *Xq = X + NN * q, *Pq = Phi + NN * q, *e = E + N * q;
     double delta = sy->cs.group_delay_s[ph[q]] - sy->cs.group_delay_s[pg[q]];
     cblas_zgemm(CblasColMajor, CblasNoTrans, CblasConjTrans, (int)N, (int)N, 2, &one,
                 Bt + N * 2 * pg[q], (int)N, Bt + N * 2 * ph[q], (int)N, &zero, Xq, (int)N);
-    for (size_t i = 0; i < NN; i++) Xq[i] *= K[i];
+    for (size_t i = 0; i < NN; i++) Xq[i] = cmul(Xq[i], K[i]);
     for (size_t i = 0; i < N; i++) e[i] = cexp(lam[i] * delta);
     for (size_t j = 0; j < N; j++)
       for (size_t i = 0; i < N; i++)
         Pq[i + N * j] = exp_divided_difference(lam[i], lam[j], delta, e[i], e[j]);
+    real_bilinear(N, kind, Pq, Tw, Phih + NN * q);
   }
+  real_bilinear(N, kind, K, Tw, Kh);
   /* per output: its row c, w = X c^H per pair, psi = Re V P~ c^H */
   for (size_t l = 0; l < nyl; l++) {
     double complex *c = C + N * l;
@@ -1220,8 +1348,8 @@ static int covariance_tangent(const cov_solution *so, const lhd_output *outs, si
       cblas_zgemv(CblasColMajor, CblasNoTrans, (int)N, (int)N, &one, Xq, (int)N, t1, 1, &zero, w,
                   1);
       /* (D X + X^H D^H) c^H */
-      for (size_t i = 0; i < N; i++) t2[i] += e[i] * w[i];
-      for (size_t i = 0; i < N; i++) db[i] = conj(e[i]) * t1[i];
+      for (size_t i = 0; i < N; i++) t2[i] += cmul(e[i], w[i]);
+      for (size_t i = 0; i < N; i++) db[i] = cmul(conj(e[i]), t1[i]);
       cblas_zgemv(CblasColMajor, CblasConjTrans, (int)N, (int)N, &one, Xq, (int)N, db, 1, &one,
                   t2, 1);
     }
@@ -1257,15 +1385,15 @@ static int covariance_tangent(const cov_solution *so, const lhd_output *outs, si
     }
     for (size_t r = 0; r < rank; r++) {
       const double *a = ra + N * r, *b = rb + N * r;
-      for (size_t i = 0; i < N; i++) { /* alpha = Ui a, beta = V^T b */
-        double complex sa = 0.0, sb = 0.0;
-        for (size_t k = 0; k < N; k++) {
-          sa += Ui[i + N * k] * a[k];
-          sb += V[k + N * i] * b[k];
-        }
-        al[i] = sa;
-        be[i] = sb;
-      }
+      /* alpha = Ui a column by column, beta = V^T b, over the nonzero entries of a and b (the
+       * rows and columns dA touches: the same sums in the same order) */
+      for (size_t i = 0; i < N; i++) al[i] = be[i] = 0.0;
+      for (size_t k = 0; k < N; k++)
+        if (a[k] != 0.0)
+          for (size_t i = 0; i < N; i++) al[i] += Ui[i + N * k] * a[k];
+      for (size_t i = 0; i < N; i++)
+        for (size_t k = 0; k < N; k++)
+          if (b[k] != 0.0) be[i] += V[k + N * i] * b[k];
       /* K-form vectors: right ones in Rv, left ones in Lv; x = S^T beta (then per pair
        * x = X^T beta, xb = X conj(beta)) */
       cblas_zgemv(CblasColMajor, CblasTrans, (int)N, (int)N, &one, S, (int)N, be, 1, &zero, t1,
@@ -1273,8 +1401,8 @@ static int covariance_tangent(const cov_solution *so, const lhd_output *outs, si
       for (size_t l = 0; l < nyl; l++) {
         const double complex *c = C + N * l;
         for (size_t i = 0; i < N; i++) {
-          Lv[i + N * l] = c[i] * al[i];
-          Rv[i + N * l] = conj(c[i]) * t1[i];
+          Lv[i + N * l] = cmul(c[i], al[i]);
+          Rv[i + N * l] = cmul(conj(c[i]), t1[i]);
         }
       }
       for (size_t q = 0; q < np; q++) {
@@ -1290,25 +1418,31 @@ static int covariance_tangent(const cov_solution *so, const lhd_output *outs, si
           double complex *L4 = L3 + N * nyl, *R4 = R3 + N * nyl;
           double complex *L2 = PL + N * (l + nyl * q), *R2 = PR + N * (l + nyl * q);
           for (size_t i = 0; i < N; i++) {
-            L3[i] = c[i] * e[i] * al[i];
-            R3[i] = conj(c[i]) * t1[i];
-            L4[i] = c[i] * e[i] * t2[i];
-            R4[i] = conj(al[i]) * conj(c[i]);
-            L2[i] = c[i] * al[i];
-            R2[i] = be[i] * w[i];
+            double complex ce = cmul(c[i], e[i]);
+            L3[i] = cmul(ce, al[i]);
+            R3[i] = cmul(conj(c[i]), t1[i]);
+            L4[i] = cmul(ce, t2[i]);
+            R4[i] = cmul(conj(al[i]), conj(c[i]));
+            L2[i] = cmul(c[i], al[i]);
+            R2[i] = cmul(be[i], w[i]);
           }
         }
       }
-      /* the K forms Lv^T K Rv column by column, then the Phi forms pair by pair */
-      cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)N, (int)nv, (int)N, &one, K,
-                  (int)N, Rv, (int)N, &zero, KRv, (int)N);
+      /* the K forms Lv^T K Rv column by column, then the Phi forms pair by pair: real, for the
+       * vectors are conjugate-symmetric and K, Phi pair-symmetric (real_bilinear) */
+      real_coordinates(N, kind, Lv, nv, Lh);
+      real_coordinates(N, kind, Rv, nv, Rh);
+      cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)N, (int)nv, (int)N, 1.0, Kh,
+                  (int)N, Rh, (int)N, 0.0, KRh, (int)N);
       for (size_t v = 0; v < nv; v++)
-        dvar[v % nyl] += 2.0 * creal(zdot(N, Lv + N * v, KRv + N * v));
+        dvar[v % nyl] += 2.0 * rdot(N, Lh + N * v, KRh + N * v);
       for (size_t q = 0; q < np; q++) {
-        cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)N, (int)nyl, (int)N, &one,
-                    Phi + NN * q, (int)N, PR + N * nyl * q, (int)N, &zero, KRv, (int)N);
+        real_coordinates(N, kind, PL + N * nyl * q, nyl, PLh);
+        real_coordinates(N, kind, PR + N * nyl * q, nyl, PRh);
+        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)N, (int)nyl, (int)N, 1.0,
+                    Phih + NN * q, (int)N, PRh, (int)N, 0.0, KRh, (int)N);
         for (size_t l = 0; l < nyl; l++)
-          dvar[l] += 2.0 * creal(zdot(N, PL + N * (l + nyl * q), KRv + N * l));
+          dvar[l] += 2.0 * rdot(N, PLh + N * l, KRh + N * l);
       }
     }
     /* the noises' inputs: b = Ui B moves by Ui dB */
@@ -1359,6 +1493,9 @@ static int covariance_tangent(const cov_solution *so, const lhd_output *outs, si
 done:
   free(yl);
   free(wsp);
+  free(rsp);
+  free(kind);
+  free(Tw);
   free(psi);
   free(dvar);
   free(dA);
@@ -1386,10 +1523,8 @@ static void part_variances(size_t N, size_t ny, const double complex *lam,
   cblas_zgemm(CblasColMajor, CblasNoTrans, CblasConjTrans, (int)N, (int)N, (int)nc, &one, L2,
               (int)N, R2, (int)N, &zero, P, (int)N);
   for (size_t j = 0; j < N; j++)
-    for (size_t i = j; i < N; i++) {
-      double dr = creal(lam[i]) + creal(lam[j]), di = cimag(lam[i]) - cimag(lam[j]);
-      P[i + N * j] *= -(dr - I * di) / (dr * dr + di * di);
-    }
+    for (size_t i = j; i < N; i++)
+      P[i + N * j] = cmul(P[i + N * j], lyapunov_kernel(lam[i], lam[j]));
   cblas_zhemm(CblasColMajor, CblasRight, CblasLower, (int)ny, (int)N, &one, P, (int)N, Ct,
               (int)ny, &zero, Tm, (int)ny);
   for (size_t y = 0; y < ny; y++) {
@@ -1444,7 +1579,7 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
   if (!status && !(cond <= BLOCK_COND_MAX)) {
     /* near-defective A: one dgeev of the whole matrix amplifies the rounding less */
     eig_block whole;
-    status = eig_block_compute(sy.ss.A, N, 0, N, &whole);
+    status = eig_block_compute(sy.ss.A, N, 0, N, 0, &whole);
     if (!status) {
       memcpy(V, whole.W, N * N * sizeof *V);
       memcpy(X, whole.Winv, N * N * sizeof *X);
@@ -1501,8 +1636,7 @@ static int evaluate_covariance(const lhd_vehicle *veh, const lhd_model *model,
   /* Hermitian: the lower triangle is all the products below read */
   for (size_t j = 0; j < N; j++)
     for (size_t i = j; i < N; i++) {
-      double dr = creal(lam[i]) + creal(lam[j]), di = cimag(lam[i]) - cimag(lam[j]);
-      P[i + N * j] *= -(dr - I * di) / (dr * dr + di * di);
+      P[i + N * j] = cmul(P[i + N * j], lyapunov_kernel(lam[i], lam[j]));
       absP[i + N * j] = cmag(P[i + N * j]);
     }
   /* variances Re(c~ P~ c~^H), and the same with magnitudes |c~| |P~| |c~|^T: the scale of the
