@@ -94,8 +94,10 @@ typedef struct {
    * start_ctx, values) writes the context into start_values doubles and frees it (0, or
    * LHD_ERANGE when it does not fit: the start then runs again in every process);
    * load_start(ctx, run, values) makes of them a context that close_start takes like
-   * open_start's (NULL: out of memory). The settings' stop must read the same in every
-   * process outside map's tasks, so that all take the same path. */
+   * open_start's (NULL: out of memory). Both NULL (records too large to carry), and always
+   * for ISRES: every process runs every start itself, then calls map with no task. The
+   * settings' stop must read the same in every process outside map's tasks (map may refresh
+   * it), so that all take the same path. */
   lhd_opt_map_fn map;
   void *map_user;
   size_t start_values;
@@ -156,6 +158,15 @@ typedef struct {
  * LHD_EOPTIMIZER (NLopt could not be set up). */
 int lhd_opt_minimize(const lhd_opt_problem *problem, const lhd_opt_settings *settings,
                      int objective, double eps, size_t run, lhd_opt_point *best);
+
+/* The evaluations (calls of the problem's eval, gradient or components) one start of
+ * lhd_opt_minimize makes at most: NLopt's budget (max_evaluations; for SLSQP and MMA
+ * max_evaluations / (2n + 1) + 1), each of its evaluations one of the problem's, or 2n + 1 with
+ * finite-difference gradients, plus 2 (the epigraph form's first point, the final
+ * re-evaluation). About max_evaluations / (2n + 1) with analytic gradients, max_evaluations
+ * + 2n + 3 with finite differences, max_evaluations + 2 without gradients. */
+size_t lhd_opt_start_evaluations_max(const lhd_opt_problem *problem,
+                                     const lhd_opt_settings *settings);
 
 /* Pareto front: minimize f0, minimize f1 (then f0 at that f1), each with all starts, and
  * n_points - 2 epsilon-constraint problems min f0 s.t. f1 <= eps_k between them, each started

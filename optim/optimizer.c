@@ -119,9 +119,11 @@ static int evaluate_raw(run_state *rs, const double *u_in, double f[2], double *
 }
 
 /* The problem's own gradients are used */
-static int analytic(const run_state *rs) {
-  return rs->p->gradient && rs->s->gradient == LHD_OPT_GRADIENT_ANALYTIC;
+static int analytic_of(const lhd_opt_problem *p, const lhd_opt_settings *s) {
+  return p->gradient && s->gradient == LHD_OPT_GRADIENT_ANALYTIC;
 }
+
+static int analytic(const run_state *rs) { return analytic_of(rs->p, rs->s); }
 
 /* evaluate_raw with the problem's gradients into rs->df, rs->dg */
 static int evaluate_gradient(run_state *rs, const double *u_in, double f[2], double *g) {
@@ -292,6 +294,28 @@ typedef struct {
   int status;                          /* LHD_OK, or LHD_EOPTIMIZER: NLopt could not be set up */
 } start_state;
 
+/* NLopt's evaluation budget of one start: a gradient evaluation costs 2n + 1 evaluations
+ * (lhd_opt_settings.max_evaluations), so the gradient-based algorithms' count is budgeted
+ * accordingly. */
+static size_t nlopt_budget(size_t n, const lhd_opt_settings *s, int gradients) {
+  return gradients ? s->max_evaluations / (2 * n + 1) + 1 : s->max_evaluations;
+}
+
+static int uses_gradients(const lhd_opt_settings *s) {
+  return s->algorithm == LHD_OPT_SLSQP || s->algorithm == LHD_OPT_MMA;
+}
+
+/* NLopt stops at its budget, and each of its evaluations is at most one of the problem's
+ * (ensure_point_for caches the point; a gradient asked for at a point evaluated without one is
+ * a further NLopt evaluation), or with finite differences the point and its 2n neighbours
+ * (ensure_gradient); run_start adds the epigraph form's first point and the final
+ * re-evaluation. */
+size_t lhd_opt_start_evaluations_max(const lhd_opt_problem *p, const lhd_opt_settings *s) {
+  int gradients = uses_gradients(s);
+  int differences = gradients && !analytic_of(p, s);
+  return nlopt_budget(p->n, s, gradients) * (differences ? 2 * p->n + 1 : 1) + 2;
+}
+
 /* The NLopt run of one start (st->u its start point) with m constraints in nn variables
  * (u, and t in epigraph form), and its result judged: st->cand. */
 static void run_start(start_state *st, size_t m, size_t nn, const double *tol) {
@@ -324,9 +348,7 @@ static void run_start(start_state *st, size_t m, size_t nn, const double *tol) {
     st->status = LHD_EOPTIMIZER;
   nlopt_set_xtol_rel(rs->opt, s->xtol_rel);
   nlopt_set_ftol_rel(rs->opt, s->ftol_rel);
-  /* gradient evaluations cost 2n + 1 evaluations each: budget NLopt's count accordingly */
-  size_t budget = rs->gradients ? s->max_evaluations / (2 * n + 1) + 1 : s->max_evaluations;
-  nlopt_set_maxeval(rs->opt, (int)budget);
+  nlopt_set_maxeval(rs->opt, (int)nlopt_budget(n, s, rs->gradients));
   if (s->algorithm == LHD_OPT_ISRES) nlopt_set_population(rs->opt, (unsigned)(20 * (n + 1)));
   double fmin_val = 0.0;
   nlopt_result code = st->status ? NLOPT_FAILURE : nlopt_optimize(rs->opt, u, &fmin_val);
@@ -364,18 +386,29 @@ typedef struct {
   int start_threads; /* the threads of a start's context (open_start) */
 } starts_job;
 
+static int start_task(void *data, size_t k, double *values);
+
 /* The starts here: each its own context (or the problem's), concurrently over `team` threads
- * when the contexts allow it. */
+ * when the contexts allow it. With a map that does not carry them (no save_start), every
+ * process runs every start. */
 static int run_starts_here(starts_job *job, int team) {
   const lhd_opt_problem *p = job->p;
-  for (size_t k = 0; k < job->n_starts; k++) {
+  int status = LHD_OK;
+  for (size_t k = 0; k < job->n_starts && !status; k++) {
     run_state *rs = &job->st[k].rs;
     rs->ctx = p->open_start ? p->open_start(p->ctx, job->run, job->start_threads) : p->ctx;
-    if (!rs->ctx) return LHD_ENOMEM;
+    if (!rs->ctx) status = LHD_ENOMEM;
   }
+  if (!status) {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(team) if (team > 1)
-  for (size_t k = 0; k < job->n_starts; k++) run_start(&job->st[k], job->m, job->nn, job->tol);
-  return LHD_OK;
+    for (size_t k = 0; k < job->n_starts; k++)
+      run_start(&job->st[k], job->m, job->nn, job->tol);
+  }
+  if (p->map) { /* a map of no task, so that the stop reads the same again everywhere */
+    int none, mapped = p->map(p->map_user, 0, 0, team, start_task, job, &none, NULL);
+    if (!status && mapped != LHD_EINTERRUPTED) status = mapped;
+  }
+  return status;
 }
 
 /* What a start's record carries besides its context (lhd_opt_problem.save_start). */
@@ -459,7 +492,7 @@ int lhd_opt_minimize(const lhd_opt_problem *p, const lhd_opt_settings *s, int ob
   if (!p || !s || !best || p->n == 0 || p->n > LHD_OPT_MAX_VARIABLES ||
       p->n_constraints > LHD_OPT_MAX_CONSTRAINTS || (objective != 0 && objective != 1) ||
       s->starts == 0 || !p->open_start != !p->close_start ||
-      (p->map && (!p->open_start || !p->save_start || !p->load_start)))
+      (p->map && (!p->open_start || !p->save_start != !p->load_start)))
     return LHD_EINVAL;
   if (p->n_components[0] > LHD_OPT_MAX_COMPONENTS || p->n_components[1] > LHD_OPT_MAX_COMPONENTS)
     return LHD_EINVAL;
@@ -467,7 +500,7 @@ int lhd_opt_minimize(const lhd_opt_problem *p, const lhd_opt_settings *s, int ob
   start_state *st = calloc(n_starts, sizeof *st);
   if (!st) return LHD_ENOMEM;
   int team = start_team(p, s), status = LHD_OK;
-  int gradients = s->algorithm == LHD_OPT_SLSQP || s->algorithm == LHD_OPT_MMA;
+  int gradients = uses_gradients(s);
   /* Only with the problem's own gradients: those are one-sided where two parts of a maximum
    * tie, and a gradient method cannot converge on the kink there; central differences
    * straddle it and average the parts' slopes, which lets it converge, so that mode keeps
@@ -502,8 +535,9 @@ int lhd_opt_minimize(const lhd_opt_problem *p, const lhd_opt_settings *s, int ob
   starts_job job = {.p = p, .st = st, .n_starts = n_starts, .m = m, .nn = nn,
                     .run = run, .tol = tol, .start_threads = team > 1 ? 1 : s->threads};
   /* NLopt's random numbers (ISRES) run on from one start to the next: those stay here */
-  status = p->map && s->algorithm != LHD_OPT_ISRES ? run_starts_mapped(&job, team)
-                                                   : run_starts_here(&job, team);
+  status = p->map && p->save_start && s->algorithm != LHD_OPT_ISRES
+               ? run_starts_mapped(&job, team)
+               : run_starts_here(&job, team);
   /* the best result; starts in start order, so that ties go to the earlier start as when they
    * run one after another */
   lhd_opt_point incumbent;

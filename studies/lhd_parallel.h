@@ -84,8 +84,9 @@ typedef struct {
  * and of tasks a stop left out are untouched. Under MPI the tasks go to the ranks in batches
  * (16 tasks per thread of the widest rank, fewer when the tasks are fewer), interleaved by
  * index, each batch gathered by every rank before the next starts, so a killed job loses at
- * most a batch. Errors: LHD_EINVAL (NULL spec, task or outputs), LHD_EINTERRUPTED (stopped), LHD_ENOMEM, LHD_EIO (an MPI call failed); the same on
- * every rank. A failing task is not an error of the call. */
+ * most a batch. Errors: LHD_EINVAL (NULL spec, task or outputs), LHD_EINTERRUPTED (stopped),
+ * LHD_ENOMEM, LHD_ERANGE (under MPI, a record over INT_MAX bytes), LHD_EIO (an MPI call
+ * failed); the same on every rank. A failing task is not an error of the call. */
 int lhd_parallel_map(const lhd_parallel_map_spec *spec, int *status, double *values,
                      char **reason);
 

@@ -91,12 +91,10 @@ static size_t row_values(const run_context *rc) {
   return rc->problem->n_vars + EVAL_VALUES + REASON_VALUES;
 }
 
-/* Rows a start evaluates at most: NLopt's budget (lhd_opt_settings.max_evaluations, a
- * gradient step counted as its 2n + 1 finite-difference evaluations) rounded up by a step,
- * plus the epigraph's first point and the final re-evaluation. */
-static size_t start_rows_max(const run_context *rc) {
-  return rc->settings->max_evaluations + 2 * rc->problem->n_vars + 3;
-}
+/* The largest start record the ranks exchange: each rank holds every start's record and a
+ * batch's copies, so larger ones (finite differences with a large max_evaluations: a row is
+ * about 2 kB) run every start on every rank instead, with the same results. */
+#define START_RECORD_MAX_BYTES ((size_t)64 << 20)
 
 static int save_start(void *ctx, void *start_ctx, double *values) {
   const run_context *rc = ctx;
@@ -537,12 +535,16 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
   lhd_design_to_scaled(p, out->baseline.x, search.start);
   settings.stop = options->control.stop;
   if (lhd_parallel_size() > 1) { /* the starts are the ranks' tasks */
-    rc.rows_max = start_rows_max(&rc);
+    /* a start evaluates one history row per evaluation */
+    rc.rows_max = lhd_opt_start_evaluations_max(&search, &settings);
+    size_t values = 2 + rc.rows_max * row_values(&rc);
     search.map = parallel_map;
     search.map_user = &rc;
-    search.start_values = 2 + rc.rows_max * row_values(&rc);
-    search.save_start = save_start;
-    search.load_start = load_start;
+    if (values <= START_RECORD_MAX_BYTES / sizeof(double)) {
+      search.start_values = values;
+      search.save_start = save_start;
+      search.load_start = load_start;
+    }
     settings.stop = &rc.agreed_stop;
   }
   settings.record = record;

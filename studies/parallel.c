@@ -1,6 +1,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "lhd_parallel.h"
 
+#include <limits.h>
 #include <omp.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -125,12 +126,23 @@ static void pack(const record_layout *l, unsigned char *rec, int status, const d
   text[len] = '\0';
 }
 
+/* A batch is counted in records (MPI counts are int; a batch's bytes may not be): the type of
+ * one record. */
+static int record_type(const record_layout *l, MPI_Datatype *type) {
+  if (MPI_Type_contiguous((int)l->bytes, MPI_BYTE, type) != MPI_SUCCESS) return LHD_EIO;
+  if (MPI_Type_commit(type) == MPI_SUCCESS) return LHD_OK;
+  MPI_Type_free(type);
+  return LHD_EIO;
+}
+
 static int map_mpi(const lhd_parallel_map_spec *s, int *status, double *values, char **reason) {
   record_layout lay = layout_of(s->n_values);
+  if (lay.bytes > INT_MAX) return LHD_ERANGE; /* the same on every rank: n_values is */
   int team = s->threads > 0 ? s->threads : omp_get_max_threads(), widest = team;
   MPI_Request rq;
+  MPI_Datatype rec_type;
   if (MPI_Iallreduce(&team, &widest, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &rq) != MPI_SUCCESS ||
-      wait_quietly(&rq))
+      wait_quietly(&rq) || record_type(&lay, &rec_type))
     return LHD_EIO;
   size_t size = (size_t)g_size, rank = (size_t)g_rank, n_todo = 0;
   for (size_t k = 0; k < s->n; k++) n_todo += !s->skip || !s->skip[k];
@@ -158,9 +170,8 @@ static int map_mpi(const lhd_parallel_map_spec *s, int *status, double *values, 
       int st = s->task(s->user, todo[at], v, &why);
       pack(&lay, mine + j * lay.bytes, st, v, st ? lhd_diag_text(&why, st) : "");
     }
-    if (MPI_Iallgather(mine, (int)(per_rank * lay.bytes), MPI_BYTE, all,
-                       (int)(per_rank * lay.bytes), MPI_BYTE, MPI_COMM_WORLD,
-                       &rq) != MPI_SUCCESS ||
+    if (MPI_Iallgather(mine, (int)per_rank, rec_type, all, (int)per_rank, rec_type,
+                       MPI_COMM_WORLD, &rq) != MPI_SUCCESS ||
         wait_quietly(&rq)) {
       io_failed = 1;
       break;
@@ -180,6 +191,7 @@ static int map_mpi(const lhd_parallel_map_spec *s, int *status, double *values, 
     }
     out_of_memory = lhd_parallel_any(out_of_memory);
   }
+  MPI_Type_free(&rec_type);
   free(todo);
   free(mine);
   free(all);

@@ -313,6 +313,7 @@ static void test_concurrent_starts_stop(void **state) {
 static size_t record_rows;   /* rows a start's record holds */
 static size_t stop_at;       /* the map leaves out the tasks from this one on */
 static size_t loaded;        /* start contexts made from a record, in this process */
+static size_t most_rows;     /* the most rows of a record loaded */
 
 #define ROW_VALUES (sizeof(row) / sizeof(double))
 
@@ -335,6 +336,7 @@ static void *load_part(void *ctx, size_t run, const double *values) {
   assert_non_null(part->rows);
   memcpy(part->rows, values + 1, part->n * sizeof *part->rows);
   loaded++;
+  if (part->n > most_rows) most_rows = part->n;
   return part;
 }
 
@@ -451,6 +453,51 @@ static void test_mapped_pareto(void **state) {
   free(serial.rows);
 }
 
+/* A record of lhd_opt_start_evaluations_max rows holds every start (none runs again here),
+ * whether NLopt's budget ends the starts (a small max_evaluations) or convergence does (a
+ * large one); returns the most rows a start had, *bound the record's rows. */
+static size_t bounded_case(enum lhd_opt_algorithm algorithm, int analytic, size_t evaluations,
+                           size_t *bound) {
+  history whole = {0};
+  lhd_opt_settings s;
+  lhd_opt_settings_default(&s);
+  s.algorithm = algorithm;
+  s.gradient = analytic ? LHD_OPT_GRADIENT_ANALYTIC : LHD_OPT_GRADIENT_FINITE_DIFFERENCE;
+  s.starts = 4;
+  s.threads = 1;
+  s.max_evaluations = evaluations;
+  lhd_opt_problem q = problem(&whole, 1, 1);
+  *bound = lhd_opt_start_evaluations_max(&q, &s);
+  q = mapped_problem(&whole, 1, *bound);
+  stop_at = SIZE_MAX;
+  most_rows = 0;
+  lhd_opt_point best;
+  assert_int_equal(lhd_opt_minimize(&q, &s, 0, NAN, 0, &best), LHD_OK);
+  assert_int_equal(loaded, s.starts);
+  free(whole.rows);
+  return most_rows;
+}
+
+static void test_start_record_bound(void **state) {
+  (void)state;
+  size_t bound;
+  /* a budget that ends the starts: the bound is reached, less a few evaluations (NLopt's
+     repeats of a point are not evaluated again) */
+  size_t rows = bounded_case(LHD_OPT_SLSQP, 1, 20, &bound);
+  assert_int_equal(bound, 20 / (2 * N + 1) + 1 + 2);
+  assert_true(rows + 2 >= bound);
+  rows = bounded_case(LHD_OPT_SLSQP, 0, 20, &bound);
+  assert_int_equal(bound, (20 / (2 * N + 1) + 1) * (2 * N + 1) + 2);
+  assert_true(rows + 2 * N + 2 >= bound);
+  bounded_case(LHD_OPT_MMA, 1, 20, &bound);
+  rows = bounded_case(LHD_OPT_COBYLA, 0, 20, &bound);
+  assert_int_equal(bound, 20 + 2);
+  assert_true(rows + 1 >= bound);
+  /* analytic gradients with a large max_evaluations: a record of a fifth of it (2n + 1 = 5) */
+  bounded_case(LHD_OPT_SLSQP, 1, 100000, &bound);
+  assert_int_equal(bound, 100000 / (2 * N + 1) + 3);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_concurrent_starts_slsqp),
@@ -460,6 +507,7 @@ int main(void) {
       cmocka_unit_test(test_concurrent_starts_stop),
       cmocka_unit_test(test_mapped_starts),
       cmocka_unit_test(test_mapped_pareto),
+      cmocka_unit_test(test_start_record_bound),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
