@@ -103,6 +103,11 @@ typedef struct {
   size_t start_values;
   int (*save_start)(void *ctx, void *start_ctx, double *values);
   void *(*load_start)(void *ctx, size_t run, const double *values);
+  /* May be NULL (this process alone). Otherwise agree(map_user, failed) returns 1 in every
+   * process of the map when `failed` in any: a failure one process may meet alone (out of
+   * memory) is agreed before each map and after the starts, so that every process returns
+   * the same status (LHD_ENOMEM where it did not fail itself) and none is left in a map. */
+  int (*agree)(void *user, int failed);
 } lhd_opt_problem;
 
 /* Where the gradient-based algorithms' gradients come from: the problem's gradient function

@@ -388,6 +388,17 @@ typedef struct {
 
 static int start_task(void *data, size_t k, double *values);
 
+/* 1 in every process when `failed` in any (lhd_opt_problem.agree), so that a failure one
+ * process meets alone (out of memory) takes all past the next map together. */
+static int any_failed(const lhd_opt_problem *p, int failed) {
+  return p->agree ? p->agree(p->map_user, failed) : failed != 0;
+}
+
+/* `status`, or LHD_ENOMEM where it is 0 and another process failed. */
+static int agreed_status(const lhd_opt_problem *p, int status) {
+  return any_failed(p, status != 0) && !status ? LHD_ENOMEM : status;
+}
+
 /* The starts here: each its own context (or the problem's), concurrently over `team` threads
  * when the contexts allow it. With a map that does not carry them (no save_start), every
  * process runs every start. */
@@ -408,7 +419,7 @@ static int run_starts_here(starts_job *job, int team) {
     int none, mapped = p->map(p->map_user, 0, 0, team, start_task, job, &none, NULL);
     if (!status && mapped != LHD_EINTERRUPTED) status = mapped;
   }
-  return status;
+  return status; /* agreed by lhd_opt_minimize */
 }
 
 /* What a start's record carries besides its context (lhd_opt_problem.save_start). */
@@ -449,13 +460,14 @@ static int start_task(void *data, size_t k, double *values) {
 
 /* The starts as the tasks of the problem's map; every process then holds every start's
  * outcome and context, as if it had run them all. A start whose context did not fit its
- * record runs again here; one a stop left out did not run and has an empty context. */
+ * record runs again here; one a stop left out did not run and has an empty context. A context
+ * this process cannot make (out of memory) fails here alone: lhd_opt_minimize agrees it. */
 static int run_starts_mapped(starts_job *job, int team) {
   const lhd_opt_problem *p = job->p;
   size_t n = job->n_starts, n_values = OUTCOME_VALUES + p->start_values;
   int *task_status = malloc(n * sizeof *task_status);
   double *values = calloc(n * n_values, sizeof *values);
-  if (!task_status || !values) {
+  if (any_failed(p, !task_status || !values)) {
     free(task_status);
     free(values);
     return LHD_ENOMEM;
@@ -498,7 +510,10 @@ int lhd_opt_minimize(const lhd_opt_problem *p, const lhd_opt_settings *s, int ob
     return LHD_EINVAL;
   size_t n_starts = s->starts;
   start_state *st = calloc(n_starts, sizeof *st);
-  if (!st) return LHD_ENOMEM;
+  if (any_failed(p, !st)) {
+    free(st);
+    return LHD_ENOMEM;
+  }
   int team = start_team(p, s), status = LHD_OK;
   int gradients = uses_gradients(s);
   /* Only with the problem's own gradients: those are one-sided where two parts of a maximum
@@ -561,6 +576,7 @@ int lhd_opt_minimize(const lhd_opt_problem *p, const lhd_opt_settings *s, int ob
     incumbent.nlopt_code = NLOPT_FORCED_STOP;
     incumbent.interrupted = 1;
   }
+  status = agreed_status(p, status);
   /* a context not opened (out of memory) is NULL */
   for (size_t k = 0; p->close_start && k < n_starts; k++)
     if (st[k].rs.ctx) p->close_start(p->ctx, st[k].rs.ctx);
@@ -622,7 +638,10 @@ int lhd_opt_pareto(const lhd_opt_problem *p, const lhd_opt_settings *s, size_t n
                    lhd_opt_point **points, size_t *count) {
   if (!p || !s || !points || !count || n_points < 2) return LHD_EINVAL;
   lhd_opt_point *pts = calloc(n_points + 1, sizeof *pts); /* + the polished optimum */
-  if (!pts) return LHD_ENOMEM;
+  if (any_failed(p, !pts)) {
+    free(pts);
+    return LHD_ENOMEM;
+  }
   size_t np = 0, run = 0;
   lhd_opt_point a, b;
   /* end points: min f0; min f1, then min f0 at that f1 (a lexicographic optimum, so it is

@@ -92,7 +92,8 @@ typedef struct {
  * and the others go on. control: threads (0 = the OpenMP default) and the stop flag (a
  * stopped run fails with LHD_EINTERRUPTED; under MPI, rank 0's); progress is not used.
  * Collective under MPI: every rank calls it with the same arguments and gets every result.
- * Errors: LHD_EINVAL (NULL arguments, no section), LHD_ENOMEM, LHD_EIO (MPI). */
+ * Errors: LHD_EINVAL (NULL arguments, no section), LHD_ENOMEM (on every rank when one runs
+ * out of memory), LHD_EIO (MPI). */
 int lhd_shock_evaluate(const lhd_study *study, const lhd_time_domain *td,
                        const lhd_design_problem *problem, const double *const *x, size_t n,
                        const lhd_run_control *control, lhd_shock_metrics *out);

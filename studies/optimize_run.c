@@ -172,6 +172,18 @@ static int parallel_map(void *user, size_t n, size_t n_values, int threads, lhd_
   return result;
 }
 
+/* lhd_opt_problem.agree: a failure one rank meets alone (out of memory) agreed by all. */
+static int any_rank_failed(void *user, int failed) {
+  (void)user;
+  return lhd_parallel_any(failed);
+}
+
+/* `status`, or LHD_ENOMEM where it is 0 and another rank failed (out of memory: a failure one
+ * rank may meet alone), so that every rank takes the same path past the next collective. */
+static int agreed_status(int status) {
+  return lhd_parallel_any(status != 0) && !status ? LHD_ENOMEM : status;
+}
+
 static double now_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -368,7 +380,7 @@ static int polish(const lhd_study *study, const lhd_optimization *opt,
   candidate *trial = calloc(2 * n + 1, sizeof *trial);
   const double **xs = calloc(2 * n, sizeof *xs);
   lhd_shock_metrics *tds = calloc(2 * n, sizeof *tds);
-  if (!trial || !xs || !tds) {
+  if (lhd_parallel_any(!trial || !xs || !tds)) {
     free(trial);
     free(xs);
     free(tds);
@@ -450,7 +462,7 @@ static int time_domain(const lhd_study *study, const lhd_optimization *opt,
   r->verified = calloc(out->n_front + 1, 1);
   const double **xs = calloc(out->n_front + 1, sizeof *xs);
   lhd_shock_metrics *m = calloc(out->n_front + 1, sizeof *m);
-  int status = r->front && r->verified && xs && m ? LHD_OK : LHD_ENOMEM;
+  int status = agreed_status(r->front && r->verified && xs && m ? LHD_OK : LHD_ENOMEM);
   size_t n = 0;
   if (!status) xs[n++] = NULL; /* the baseline */
   for (size_t i = 0; !status && i < out->n_front; i++)
@@ -523,7 +535,8 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
   lhd_opt_problem search = {.n = p->n_vars, .n_constraints = rc.n_searched,
                             .eval = evaluate, .gradient = evaluate_gradient,
                             .components = evaluate_components, .ctx = &rc,
-                            .open_start = open_start, .close_start = close_start};
+                            .open_start = open_start, .close_start = close_start,
+                            .agree = any_rank_failed};
   for (int k = 0; k < 2; k++) search.n_components[k] = lhd_design_components(p, NULL, k, NULL);
   double lower[LHD_OPT_MAX_VARIABLES], upper[LHD_OPT_MAX_VARIABLES];
   for (size_t i = 0; i < p->n_vars; i++) {
@@ -565,6 +578,7 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
   out->history = rc.rows; /* the result owns the history from here on */
   out->n_history = rc.n_rows;
   if (!status && rc.out_of_memory) status = LHD_ENOMEM;
+  status = agreed_status(status); /* a history or a front this rank alone could not hold */
   if (status) {
     free(pts);
     lhd_diag_set(diag, "%s", lhd_strerror(status));
@@ -572,7 +586,7 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
   }
   out->elapsed_s = now_s() - rc.started_s;
   out->interrupted = stop_requested(&options->control);
-  status = evaluate_front(p, tol, pts, n_pts, out, diag);
+  status = agreed_status(evaluate_front(p, tol, pts, n_pts, out, diag));
   free(pts);
   if (status) goto fail;
   if (opt->time_domain.present && !out->interrupted &&

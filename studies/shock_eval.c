@@ -229,7 +229,8 @@ static int map_runs(const run_job *job, size_t n_runs, int threads, run_outcome 
   int *status = malloc(alloc * sizeof *status);
   double *values = calloc(alloc * OUTCOME_VALUES, sizeof *values);
   char **reason = calloc(alloc, sizeof *reason);
-  int result = skip && status && values && reason ? LHD_OK : LHD_ENOMEM;
+  /* out of memory on one rank is agreed, so that none is left alone in the map */
+  int result = lhd_parallel_any(!skip || !status || !values || !reason) ? LHD_ENOMEM : LHD_OK;
   for (size_t i = 0; !result && i < n_runs; i++) {
     skip[i] = job->scenario_status[i / job->per_design] != 0;
     status[i] = LHD_EINTERRUPTED;
@@ -265,15 +266,25 @@ int lhd_shock_evaluate(const lhd_study *study, const lhd_time_domain *td,
   run_outcome *o = calloc(n_runs ? n_runs : 1, sizeof *o);
   lhd_scenario **scenarios = calloc(n ? n : 1, sizeof *scenarios);
   int *scenario_status = calloc(n ? n : 1, sizeof *scenario_status);
-  if (!o || !scenarios || !scenario_status) {
+  if (lhd_parallel_any(!o || !scenarios || !scenario_status)) { /* agreed: see map_runs */
     free(o);
     free(scenarios);
     free(scenario_status);
     return LHD_ENOMEM;
   }
   /* each design's scenarios with its study-level parameters (NULL: the ensemble's own) */
-  for (size_t d = 0; d < n; d++)
+  int out_of_memory = 0;
+  for (size_t d = 0; d < n; d++) {
     scenario_status[d] = lhd_design_apply_ensemble(p, x[d], &scenarios[d]);
+    out_of_memory |= scenario_status[d] == LHD_ENOMEM;
+  }
+  /* the runs skipped must be the same on every rank */
+  if (lhd_parallel_any(out_of_memory)) {
+    free_scenarios(scenarios, n);
+    free(scenario_status);
+    free(o);
+    return LHD_ENOMEM;
+  }
   run_job job = {study, td, p, x, scenarios, scenario_status, per_design, per_op,
                  control ? control->stop : NULL};
   int mapped = map_runs(&job, n_runs, control ? control->threads : 0, o);

@@ -96,9 +96,12 @@ static void count_records(void *user, size_t run, const double *u, const double 
   recorded++; /* the driver serializes the calls */
 }
 
+static size_t opened, closed; /* start contexts, in this process */
+
 static void *open_part(void *ctx, size_t run, int threads) {
   history *part = calloc(1, sizeof *part);
   if (!part) return NULL;
+  opened++;
   part->whole = ctx;
   part->run = run;
   part->threads = threads;
@@ -113,6 +116,7 @@ static void close_part(void *ctx, void *start_ctx) {
   for (size_t i = 0; i < part->n; i++) append(whole, &part->rows[i]);
   free(part->rows);
   free(part);
+  closed++;
 }
 
 static lhd_opt_problem problem(history *h, int concurrent, int analytic) {
@@ -498,6 +502,62 @@ static void test_start_record_bound(void **state) {
   assert_int_equal(bound, 100000 / (2 * N + 1) + 3);
 }
 
+/* A failure another process met alone (out of memory), as the problem's agree reports it: the
+ * `peer_fails_at`-th agreement of the call says so. The call fails with LHD_ENOMEM, closes
+ * every context it opened, and enters no map after the failed agreement. */
+static size_t agreements, peer_fails_at, maps;
+
+static int peer_agree(void *user, int failed) {
+  (void)user;
+  return ++agreements == peer_fails_at || failed;
+}
+
+static int counted_map(void *user, size_t n, size_t n_values, int threads, lhd_opt_task_fn task,
+                       void *job, int *status, double *values) {
+  maps++;
+  return forked_map(user, n, n_values, threads, task, job, status, values);
+}
+
+static void test_peer_failure(void **state) {
+  (void)state;
+  /* the agreements of one call: its starts' memory, the map's, after the starts (also after
+     a failure, which is then the call's status) */
+  static const size_t maps_before[] = {0, 0, 1}, agreed[] = {1, 3, 3};
+  for (size_t at = 1; at <= 3; at++) {
+    history whole = {0};
+    lhd_opt_settings s;
+    lhd_opt_settings_default(&s);
+    s.starts = 3;
+    s.threads = 1;
+    lhd_opt_problem q = mapped_problem(&whole, 1, 1000);
+    q.map = counted_map;
+    q.agree = peer_agree;
+    stop_at = SIZE_MAX;
+    agreements = maps = opened = closed = 0;
+    peer_fails_at = at;
+    lhd_opt_point best;
+    assert_int_equal(lhd_opt_minimize(&q, &s, 0, NAN, 0, &best), LHD_ENOMEM);
+    assert_int_equal(agreements, agreed[at - 1]);
+    assert_int_equal(maps, maps_before[at - 1]);
+    assert_int_equal(opened, closed);
+    free(whole.rows);
+  }
+  /* the Pareto sweep: the first agreement is its front's memory */
+  history whole = {0};
+  lhd_opt_settings s;
+  lhd_opt_settings_default(&s);
+  lhd_opt_problem q = mapped_problem(&whole, 1, 1000);
+  q.map = counted_map;
+  q.agree = peer_agree;
+  agreements = maps = 0;
+  peer_fails_at = 1;
+  lhd_opt_point *pts = NULL;
+  size_t n = 0;
+  assert_int_equal(lhd_opt_pareto(&q, &s, 4, &pts, &n), LHD_ENOMEM);
+  assert_int_equal(maps, 0);
+  assert_null(pts);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_concurrent_starts_slsqp),
@@ -508,6 +568,7 @@ int main(void) {
       cmocka_unit_test(test_mapped_starts),
       cmocka_unit_test(test_mapped_pareto),
       cmocka_unit_test(test_start_record_bound),
+      cmocka_unit_test(test_peer_failure),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
