@@ -558,6 +558,45 @@ static void test_peer_failure(void **state) {
   assert_null(pts);
 }
 
+/* ISRES runs every start here (NLopt's random numbers run on across the starts), and so does a
+ * map without save_start; the map then runs no task, so that the stop flag it agrees (here:
+ * raises, as rank 0's Ctrl-C would) reaches the optimizer: the next minimization does not
+ * run. */
+static int stopping_map(void *user, size_t n, size_t n_values, int threads,
+                        lhd_opt_task_fn task, void *job, int *status, double *values) {
+  assert_int_equal(n, 0);
+  stop_flag = 1;
+  return counted_map(user, n, n_values, threads, task, job, status, values);
+}
+
+static void test_starts_here_agree_stop(void **state) {
+  (void)state;
+  for (int isres = 0; isres < 2; isres++) {
+    history whole = {0};
+    lhd_opt_settings s;
+    lhd_opt_settings_default(&s);
+    s.algorithm = isres ? LHD_OPT_ISRES : LHD_OPT_SLSQP;
+    s.starts = 2;
+    s.max_evaluations = 200;
+    s.stop = &stop_flag;
+    lhd_opt_problem q = mapped_problem(&whole, 1, 1000);
+    if (!isres) q.save_start = NULL, q.load_start = NULL;
+    q.map = stopping_map;
+    maps = 0;
+    stop_flag = 0;
+    lhd_opt_point first, second;
+    assert_int_equal(lhd_opt_minimize(&q, &s, 0, NAN, 0, &first), LHD_OK);
+    assert_false(first.interrupted);
+    assert_int_equal(maps, 1);
+    assert_int_equal(loaded, 0);
+    assert_int_equal(lhd_opt_minimize(&q, &s, 0, NAN, 1, &second), LHD_OK);
+    assert_true(second.interrupted);
+    assert_int_equal(second.evaluations, 1); /* the start point alone, no start ran */
+    stop_flag = 0;
+    free(whole.rows);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_concurrent_starts_slsqp),
@@ -569,6 +608,7 @@ int main(void) {
       cmocka_unit_test(test_mapped_pareto),
       cmocka_unit_test(test_start_record_bound),
       cmocka_unit_test(test_peer_failure),
+      cmocka_unit_test(test_starts_here_agree_stop),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
