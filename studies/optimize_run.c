@@ -362,6 +362,16 @@ static int better(const candidate *a, const candidate *b, double tol) {
   return a->violation < b->violation;
 }
 
+/* Rank 0's trial designs on every rank (no-op on one): each rank filters the neighbours by its
+ * own frequency-domain results, and on another kind of processor a last-bit difference could
+ * change how many designs it simulates, and the ranks would part in lhd_shock_evaluate. */
+static int share_trials(candidate *trial, size_t *m, const double **xs) {
+  int status = lhd_parallel_broadcast(m, sizeof *m);
+  if (!status) status = lhd_parallel_broadcast(trial, *m * sizeof *trial);
+  for (size_t k = 0; k < *m; k++) xs[k] = trial[k].design.x;
+  return status;
+}
+
 /* The compass search of lhd_optimize_run.h from the front's best design. */
 static int polish(const lhd_study *study, const lhd_optimization *opt,
                   const lhd_design_problem *p, const lhd_opt_settings *settings,
@@ -400,6 +410,8 @@ static int polish(const lhd_study *study, const lhd_optimization *opt,
     r->runs += cur->td.runs;
   }
   rank(p, cur);
+  /* and rank 0's start, whose ranking the search's every step compares against */
+  if (!status) status = lhd_parallel_broadcast(cur, sizeof *cur);
   r->polished = 1;
   r->polish_start = cur->design;
   r->polish_start_td = cur->td;
@@ -423,6 +435,7 @@ static int polish(const lhd_study *study, const lhd_optimization *opt,
       if (r->polish_evaluations + m >= td->polish_max_evaluations) break;
       xs[m++] = c->design.x;
     }
+    if ((status = share_trials(trial, &m, xs))) break;
     if (m) status = lhd_shock_evaluate(study, td, p, xs, m, control, tds);
     size_t best = m;
     for (size_t k = 0; k < m && !status; k++) {
