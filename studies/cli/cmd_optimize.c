@@ -704,12 +704,16 @@ int lhd_cmd_optimize(int argc, char **argv) {
   const char *path = cli_resolve_input(study_path, resolved, sizeof resolved);
   lhd_study st;
   lhd_optimization opt;
-  if (lhd_study_file_load(path, &st, &message)) {
-    cli_error("%s", message.text);
-    return LHD_EXIT_FAILURE;
-  }
-  if (lhd_optimization_file_load(path, &st, &opt, &message)) {
-    cli_error("%s", message.text);
+  int failed = lhd_study_file_load(path, &st, &message);
+  if (!failed && (failed = lhd_optimization_file_load(path, &st, &opt, &message)))
+    lhd_study_free(&st);
+  if (failed) cli_error("%s", message.text);
+  /* every rank reads the inputs; one that cannot (a file its node does not see) must not
+     leave the others alone in the search: then all fail */
+  if (lhd_parallel_any(failed)) {
+    if (failed) return LHD_EXIT_FAILURE;
+    cli_error("optimize: another rank of the MPI job cannot load %s (its message is not shown)", path);
+    lhd_optimization_free(&opt);
     lhd_study_free(&st);
     return LHD_EXIT_FAILURE;
   }

@@ -121,6 +121,12 @@ for cmd in doe sensitivity calibrate optimize; do
   expect_count "$WORK/err" "error: unknown key 'bogus'" 1
   expect_no_file "$WORK/bad-$cmd"
 done
+# an input one rank alone cannot read (rank 1 is given a missing file): every rank fails, and
+# rank 0 says why, no hang
+expect_status 1 -- timeout 60 "$MPIEXEC" -n 1 --oversubscribe "$LHDOPT" optimize "$WORK/opt.yaml" \
+  --out "$WORK/opt-unread" : -n 1 "$LHDOPT" optimize "$WORK/missing.yaml" --out "$WORK/opt-unread"
+expect_count "$WORK/err" "another rank of the MPI job cannot load" 1
+expect_no_file "$WORK/opt-unread"
 # a failure rank 0 alone sees (a journal of other inputs): the others follow it, no hang
 mkdir -p "$WORK/other"
 printf 'lhdopt-journal 1 0123456789abcdef\n' > "$WORK/other/journal.txt"
