@@ -135,8 +135,8 @@ static void *load_start(void *ctx, size_t run, const double *values) {
     row->run = run;
     memcpy(row->x, v, n * sizeof *v);
     memcpy(&row->eval, v + n, sizeof row->eval);
-    if (!row->eval.status) continue;
     const char *text = (const char *)(v + n + EVAL_VALUES);
+    if (!text[0]) continue; /* save_start wrote none: the row had no reason */
     if ((row->reason = malloc(strlen(text) + 1))) strcpy(row->reason, text);
     else part->out_of_memory = 1;
   }
