@@ -84,8 +84,9 @@ static void close_start(void *ctx, void *start_ctx) {
 
 /* A start's record: its row count and out-of-memory flag, then rc->rows_max rows of the
  * variables, the evaluation's bytes and the reason text (the same binary reads them). */
-#define EVAL_VALUES ((sizeof(lhd_design_eval) + sizeof(double) - 1) / sizeof(double))
-#define REASON_VALUES (LHD_DIAG_TEXT_MAX / sizeof(double))
+#define VALUES_OF(bytes) (((bytes) + sizeof(double) - 1) / sizeof(double)) /* rounded up */
+#define EVAL_VALUES VALUES_OF(sizeof(lhd_design_eval))
+#define REASON_VALUES VALUES_OF(LHD_DIAG_TEXT_MAX)
 
 static size_t row_values(const run_context *rc) {
   return rc->problem->n_vars + EVAL_VALUES + REASON_VALUES;
