@@ -447,7 +447,7 @@ static int start_task(void *data, size_t k, double *values) {
   }
   run_start(w, job->m, job->nn, job->tol);
   start_outcome o;
-  memset(&o, 0, sizeof o); /* no indeterminate padding on the wire */
+  memset(&o, 0, sizeof o); /* the outcome's own padding zeroed; o.cand copies cand's as is */
   o.status = w->status;
   o.ran = w->ran;
   o.evaluations = w->rs.evaluations;
