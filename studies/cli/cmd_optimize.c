@@ -712,7 +712,8 @@ int lhd_cmd_optimize(int argc, char **argv) {
      leave the others alone in the search: then all fail */
   if (lhd_parallel_any(failed)) {
     if (failed) return LHD_EXIT_FAILURE;
-    cli_error("optimize: another rank of the MPI job cannot load %s (its message is not shown)", path);
+    cli_error("optimize: another rank of the MPI job cannot load %s (its message is not shown)",
+              path);
     lhd_optimization_free(&opt);
     lhd_study_free(&st);
     return LHD_EXIT_FAILURE;
