@@ -84,19 +84,18 @@ static void close_start(void *ctx, void *start_ctx) {
 
 /* A start's record: its row count and out-of-memory flag, then rc->rows_max rows of the
  * variables, the evaluation's bytes and the reason text (the same binary reads them). */
-#define EVAL_VALUES ((sizeof(lhd_design_eval) + sizeof(double) - 1) / sizeof(double))
-#define REASON_VALUES (LHD_DIAG_TEXT_MAX / sizeof(double))
+#define VALUES_OF(bytes) (((bytes) + sizeof(double) - 1) / sizeof(double)) /* rounded up */
+#define EVAL_VALUES VALUES_OF(sizeof(lhd_design_eval))
+#define REASON_VALUES VALUES_OF(LHD_DIAG_TEXT_MAX)
 
 static size_t row_values(const run_context *rc) {
   return rc->problem->n_vars + EVAL_VALUES + REASON_VALUES;
 }
 
-/* Rows a start evaluates at most: NLopt's budget (lhd_opt_settings.max_evaluations, a
- * gradient step counted as its 2n + 1 finite-difference evaluations) rounded up by a step,
- * plus the epigraph's first point and the final re-evaluation. */
-static size_t start_rows_max(const run_context *rc) {
-  return rc->settings->max_evaluations + 2 * rc->problem->n_vars + 3;
-}
+/* The largest start record the ranks exchange: each rank holds every start's record and a
+ * batch's copies, so larger ones (finite differences with a large max_evaluations: a row is
+ * about 2 kB) run every start on every rank instead, with the same results. */
+#define START_RECORD_MAX_BYTES ((size_t)64 << 20)
 
 static int save_start(void *ctx, void *start_ctx, double *values) {
   const run_context *rc = ctx;
@@ -137,8 +136,8 @@ static void *load_start(void *ctx, size_t run, const double *values) {
     row->run = run;
     memcpy(row->x, v, n * sizeof *v);
     memcpy(&row->eval, v + n, sizeof row->eval);
-    if (!row->eval.status) continue;
     const char *text = (const char *)(v + n + EVAL_VALUES);
+    if (!text[0]) continue; /* save_start wrote none: the row had no reason */
     if ((row->reason = malloc(strlen(text) + 1))) strcpy(row->reason, text);
     else part->out_of_memory = 1;
   }
@@ -172,6 +171,18 @@ static int parallel_map(void *user, size_t n, size_t n_values, int threads, lhd_
   int result = lhd_parallel_map(&spec, status, values, NULL);
   rc->agreed_stop = stop_requested(rc->control);
   return result;
+}
+
+/* lhd_opt_problem.agree: a failure one rank meets alone (out of memory) agreed by all. */
+static int any_rank_failed(void *user, int failed) {
+  (void)user;
+  return lhd_parallel_any(failed);
+}
+
+/* `status`, or LHD_ENOMEM where it is 0 and another rank failed (out of memory: a failure one
+ * rank may meet alone), so that every rank takes the same path past the next collective. */
+static int agreed_status(int status) {
+  return lhd_parallel_any(status != 0) && !status ? LHD_ENOMEM : status;
 }
 
 static double now_s(void) {
@@ -352,6 +363,16 @@ static int better(const candidate *a, const candidate *b, double tol) {
   return a->violation < b->violation;
 }
 
+/* Rank 0's trial designs on every rank (no-op on one): each rank filters the neighbours by its
+ * own frequency-domain results, and on another kind of processor a last-bit difference could
+ * change how many designs it simulates, and the ranks would part in lhd_shock_evaluate. */
+static int share_trials(candidate *trial, size_t *m, const double **xs) {
+  int status = lhd_parallel_broadcast(m, sizeof *m);
+  if (!status) status = lhd_parallel_broadcast(trial, *m * sizeof *trial);
+  for (size_t k = 0; k < *m; k++) xs[k] = trial[k].design.x;
+  return status;
+}
+
 /* The compass search of lhd_optimize_run.h from the front's best design. */
 static int polish(const lhd_study *study, const lhd_optimization *opt,
                   const lhd_design_problem *p, const lhd_opt_settings *settings,
@@ -370,7 +391,7 @@ static int polish(const lhd_study *study, const lhd_optimization *opt,
   candidate *trial = calloc(2 * n + 1, sizeof *trial);
   const double **xs = calloc(2 * n, sizeof *xs);
   lhd_shock_metrics *tds = calloc(2 * n, sizeof *tds);
-  if (!trial || !xs || !tds) {
+  if (lhd_parallel_any(!trial || !xs || !tds)) {
     free(trial);
     free(xs);
     free(tds);
@@ -390,6 +411,8 @@ static int polish(const lhd_study *study, const lhd_optimization *opt,
     r->runs += cur->td.runs;
   }
   rank(p, cur);
+  /* and rank 0's start, whose ranking the search's every step compares against */
+  if (!status) status = lhd_parallel_broadcast(cur, sizeof *cur);
   r->polished = 1;
   r->polish_start = cur->design;
   r->polish_start_td = cur->td;
@@ -413,6 +436,7 @@ static int polish(const lhd_study *study, const lhd_optimization *opt,
       if (r->polish_evaluations + m >= td->polish_max_evaluations) break;
       xs[m++] = c->design.x;
     }
+    if ((status = share_trials(trial, &m, xs))) break;
     if (m) status = lhd_shock_evaluate(study, td, p, xs, m, control, tds);
     size_t best = m;
     for (size_t k = 0; k < m && !status; k++) {
@@ -452,7 +476,7 @@ static int time_domain(const lhd_study *study, const lhd_optimization *opt,
   r->verified = calloc(out->n_front + 1, 1);
   const double **xs = calloc(out->n_front + 1, sizeof *xs);
   lhd_shock_metrics *m = calloc(out->n_front + 1, sizeof *m);
-  int status = r->front && r->verified && xs && m ? LHD_OK : LHD_ENOMEM;
+  int status = agreed_status(r->front && r->verified && xs && m ? LHD_OK : LHD_ENOMEM);
   size_t n = 0;
   if (!status) xs[n++] = NULL; /* the baseline */
   for (size_t i = 0; !status && i < out->n_front; i++)
@@ -525,7 +549,8 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
   lhd_opt_problem search = {.n = p->n_vars, .n_constraints = rc.n_searched,
                             .eval = evaluate, .gradient = evaluate_gradient,
                             .components = evaluate_components, .ctx = &rc,
-                            .open_start = open_start, .close_start = close_start};
+                            .open_start = open_start, .close_start = close_start,
+                            .agree = any_rank_failed};
   for (int k = 0; k < 2; k++) search.n_components[k] = lhd_design_components(p, NULL, k, NULL);
   double lower[LHD_OPT_MAX_VARIABLES], upper[LHD_OPT_MAX_VARIABLES];
   for (size_t i = 0; i < p->n_vars; i++) {
@@ -537,12 +562,16 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
   lhd_design_to_scaled(p, out->baseline.x, search.start);
   settings.stop = options->control.stop;
   if (lhd_parallel_size() > 1) { /* the starts are the ranks' tasks */
-    rc.rows_max = start_rows_max(&rc);
+    /* a start evaluates one history row per evaluation */
+    rc.rows_max = lhd_opt_start_evaluations_max(&search, &settings);
+    size_t values = 2 + rc.rows_max * row_values(&rc);
     search.map = parallel_map;
     search.map_user = &rc;
-    search.start_values = 2 + rc.rows_max * row_values(&rc);
-    search.save_start = save_start;
-    search.load_start = load_start;
+    if (values <= START_RECORD_MAX_BYTES / sizeof(double)) {
+      search.start_values = values;
+      search.save_start = save_start;
+      search.load_start = load_start;
+    }
     settings.stop = &rc.agreed_stop;
   }
   settings.record = record;
@@ -563,6 +592,7 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
   out->history = rc.rows; /* the result owns the history from here on */
   out->n_history = rc.n_rows;
   if (!status && rc.out_of_memory) status = LHD_ENOMEM;
+  status = agreed_status(status); /* a history or a front this rank alone could not hold */
   if (status) {
     free(pts);
     lhd_diag_set(diag, "%s", lhd_strerror(status));
@@ -570,7 +600,7 @@ int lhd_optimize_run(const lhd_study *study, const lhd_optimization *opt,
   }
   out->elapsed_s = now_s() - rc.started_s;
   out->interrupted = stop_requested(&options->control);
-  status = evaluate_front(p, tol, pts, n_pts, out, diag);
+  status = agreed_status(evaluate_front(p, tol, pts, n_pts, out, diag));
   free(pts);
   if (status) goto fail;
   if (opt->time_domain.present && !out->interrupted &&

@@ -96,9 +96,12 @@ static void count_records(void *user, size_t run, const double *u, const double 
   recorded++; /* the driver serializes the calls */
 }
 
+static size_t opened, closed; /* start contexts, in this process */
+
 static void *open_part(void *ctx, size_t run, int threads) {
   history *part = calloc(1, sizeof *part);
   if (!part) return NULL;
+  opened++;
   part->whole = ctx;
   part->run = run;
   part->threads = threads;
@@ -113,6 +116,7 @@ static void close_part(void *ctx, void *start_ctx) {
   for (size_t i = 0; i < part->n; i++) append(whole, &part->rows[i]);
   free(part->rows);
   free(part);
+  closed++;
 }
 
 static lhd_opt_problem problem(history *h, int concurrent, int analytic) {
@@ -313,6 +317,7 @@ static void test_concurrent_starts_stop(void **state) {
 static size_t record_rows;   /* rows a start's record holds */
 static size_t stop_at;       /* the map leaves out the tasks from this one on */
 static size_t loaded;        /* start contexts made from a record, in this process */
+static size_t most_rows;     /* the most rows of a record loaded */
 
 #define ROW_VALUES (sizeof(row) / sizeof(double))
 
@@ -335,6 +340,7 @@ static void *load_part(void *ctx, size_t run, const double *values) {
   assert_non_null(part->rows);
   memcpy(part->rows, values + 1, part->n * sizeof *part->rows);
   loaded++;
+  if (part->n > most_rows) most_rows = part->n;
   return part;
 }
 
@@ -451,6 +457,146 @@ static void test_mapped_pareto(void **state) {
   free(serial.rows);
 }
 
+/* A record of lhd_opt_start_evaluations_max rows holds every start (none runs again here),
+ * whether NLopt's budget ends the starts (a small max_evaluations) or convergence does (a
+ * large one); returns the most rows a start had, *bound the record's rows. */
+static size_t bounded_case(enum lhd_opt_algorithm algorithm, int analytic, size_t evaluations,
+                           size_t *bound) {
+  history whole = {0};
+  lhd_opt_settings s;
+  lhd_opt_settings_default(&s);
+  s.algorithm = algorithm;
+  s.gradient = analytic ? LHD_OPT_GRADIENT_ANALYTIC : LHD_OPT_GRADIENT_FINITE_DIFFERENCE;
+  s.starts = 4;
+  s.threads = 1;
+  s.max_evaluations = evaluations;
+  lhd_opt_problem q = problem(&whole, 1, 1);
+  *bound = lhd_opt_start_evaluations_max(&q, &s);
+  q = mapped_problem(&whole, 1, *bound);
+  stop_at = SIZE_MAX;
+  most_rows = 0;
+  lhd_opt_point best;
+  assert_int_equal(lhd_opt_minimize(&q, &s, 0, NAN, 0, &best), LHD_OK);
+  assert_int_equal(loaded, s.starts);
+  free(whole.rows);
+  return most_rows;
+}
+
+static void test_start_record_bound(void **state) {
+  (void)state;
+  size_t bound;
+  /* a budget that ends the starts: the bound is reached, less a few evaluations (NLopt's
+     repeats of a point are not evaluated again) */
+  size_t rows = bounded_case(LHD_OPT_SLSQP, 1, 20, &bound);
+  assert_int_equal(bound, 20 / (2 * N + 1) + 1 + 2);
+  assert_true(rows + 2 >= bound);
+  rows = bounded_case(LHD_OPT_SLSQP, 0, 20, &bound);
+  assert_int_equal(bound, (20 / (2 * N + 1) + 1) * (2 * N + 1) + 2);
+  assert_true(rows + 2 * N + 2 >= bound);
+  bounded_case(LHD_OPT_MMA, 1, 20, &bound);
+  rows = bounded_case(LHD_OPT_COBYLA, 0, 20, &bound);
+  assert_int_equal(bound, 20 + 2);
+  assert_true(rows + 1 >= bound);
+  /* analytic gradients with a large max_evaluations: a record of a fifth of it (2n + 1 = 5) */
+  bounded_case(LHD_OPT_SLSQP, 1, 100000, &bound);
+  assert_int_equal(bound, 100000 / (2 * N + 1) + 3);
+}
+
+/* A failure another process met alone (out of memory), as the problem's agree reports it: the
+ * `peer_fails_at`-th agreement of the call says so. The call fails with LHD_ENOMEM, closes
+ * every context it opened, and enters no map after the failed agreement. */
+static size_t agreements, peer_fails_at, maps;
+
+static int peer_agree(void *user, int failed) {
+  (void)user;
+  return ++agreements == peer_fails_at || failed;
+}
+
+static int counted_map(void *user, size_t n, size_t n_values, int threads, lhd_opt_task_fn task,
+                       void *job, int *status, double *values) {
+  maps++;
+  return forked_map(user, n, n_values, threads, task, job, status, values);
+}
+
+static void test_peer_failure(void **state) {
+  (void)state;
+  /* the agreements of one call: its starts' memory, the map's, after the starts (also after
+     a failure, which is then the call's status) */
+  static const size_t maps_before[] = {0, 0, 1}, agreed[] = {1, 3, 3};
+  for (size_t at = 1; at <= 3; at++) {
+    history whole = {0};
+    lhd_opt_settings s;
+    lhd_opt_settings_default(&s);
+    s.starts = 3;
+    s.threads = 1;
+    lhd_opt_problem q = mapped_problem(&whole, 1, 1000);
+    q.map = counted_map;
+    q.agree = peer_agree;
+    stop_at = SIZE_MAX;
+    agreements = maps = opened = closed = 0;
+    peer_fails_at = at;
+    lhd_opt_point best;
+    assert_int_equal(lhd_opt_minimize(&q, &s, 0, NAN, 0, &best), LHD_ENOMEM);
+    assert_int_equal(agreements, agreed[at - 1]);
+    assert_int_equal(maps, maps_before[at - 1]);
+    assert_int_equal(opened, closed);
+    free(whole.rows);
+  }
+  /* the Pareto sweep: the first agreement is its front's memory */
+  history whole = {0};
+  lhd_opt_settings s;
+  lhd_opt_settings_default(&s);
+  lhd_opt_problem q = mapped_problem(&whole, 1, 1000);
+  q.map = counted_map;
+  q.agree = peer_agree;
+  agreements = maps = 0;
+  peer_fails_at = 1;
+  lhd_opt_point *pts = NULL;
+  size_t n = 0;
+  assert_int_equal(lhd_opt_pareto(&q, &s, 4, &pts, &n), LHD_ENOMEM);
+  assert_int_equal(maps, 0);
+  assert_null(pts);
+}
+
+/* ISRES runs every start here (NLopt's random numbers run on across the starts), and so does a
+ * map without save_start; the map then runs no task, so that the stop flag it agrees (here:
+ * raises, as rank 0's Ctrl-C would) reaches the optimizer: the next minimization does not
+ * run. */
+static int stopping_map(void *user, size_t n, size_t n_values, int threads,
+                        lhd_opt_task_fn task, void *job, int *status, double *values) {
+  assert_int_equal(n, 0);
+  stop_flag = 1;
+  return counted_map(user, n, n_values, threads, task, job, status, values);
+}
+
+static void test_starts_here_agree_stop(void **state) {
+  (void)state;
+  for (int isres = 0; isres < 2; isres++) {
+    history whole = {0};
+    lhd_opt_settings s;
+    lhd_opt_settings_default(&s);
+    s.algorithm = isres ? LHD_OPT_ISRES : LHD_OPT_SLSQP;
+    s.starts = 2;
+    s.max_evaluations = 200;
+    s.stop = &stop_flag;
+    lhd_opt_problem q = mapped_problem(&whole, 1, 1000);
+    if (!isres) q.save_start = NULL, q.load_start = NULL;
+    q.map = stopping_map;
+    maps = 0;
+    stop_flag = 0;
+    lhd_opt_point first, second;
+    assert_int_equal(lhd_opt_minimize(&q, &s, 0, NAN, 0, &first), LHD_OK);
+    assert_false(first.interrupted);
+    assert_int_equal(maps, 1);
+    assert_int_equal(loaded, 0);
+    assert_int_equal(lhd_opt_minimize(&q, &s, 0, NAN, 1, &second), LHD_OK);
+    assert_true(second.interrupted);
+    assert_int_equal(second.evaluations, 1); /* the start point alone, no start ran */
+    stop_flag = 0;
+    free(whole.rows);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_concurrent_starts_slsqp),
@@ -460,6 +606,9 @@ int main(void) {
       cmocka_unit_test(test_concurrent_starts_stop),
       cmocka_unit_test(test_mapped_starts),
       cmocka_unit_test(test_mapped_pareto),
+      cmocka_unit_test(test_start_record_bound),
+      cmocka_unit_test(test_peer_failure),
+      cmocka_unit_test(test_starts_here_agree_stop),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
