@@ -18,6 +18,12 @@
 #include "lhd_weighting.h"
 #include "response_transfer_impl.h"
 
+/* C11's CMPLX: glibc's <complex.h> defines it for gcc >= 4.7 only, not for clang (which
+ * reports gcc 4.2), though clang has the builtin it expands to */
+#ifndef CMPLX
+#define CMPLX(x, y) __builtin_complex((double)(x), (double)(y))
+#endif
+
 static const int *axis_weightings(const lhd_response_input *in) {
   return in->weightings ? in->weightings : lhd_wbv_health_weighting;
 }
