@@ -445,8 +445,17 @@ int main(int argc, char **argv) {
     }
     return 0;
   }
-  if (argc > 2 && !strcmp(argv[1], "--export")) export_dir = argv[2];
-  else if (argc > 1) seconds = atof(argv[1]);
+  if (argc > 2 && !strcmp(argv[1], "--export")) {
+    export_dir = argv[2];
+  } else if (argc > 1) {
+    char *end;
+    seconds = strtod(argv[1], &end);
+    if (end == argv[1] || *end || !(seconds > 0.0)) { /* --help, or not a time */
+      fprintf(stderr, "usage: bench_response [SECONDS] | --median N LABEL=STUDY... | "
+                      "--export DIR [LABEL=STUDY...] (bench/bench_response.c says more)\n");
+      return strcmp(argv[1], "--help") ? 2 : 0;
+    }
+  }
   lhd_diag msg;
   lhd_study st;
   if (export_dir && argc > 3) {
