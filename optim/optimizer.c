@@ -520,8 +520,7 @@ int lhd_opt_minimize(const lhd_opt_problem *p, const lhd_opt_settings *s, int ob
    * tie, and a gradient method cannot converge on the kink there; central differences
    * straddle it and average the parts' slopes, which lets it converge, so that mode keeps
    * the plain form (and its results). */
-  int split = gradients && p->gradient && s->gradient == LHD_OPT_GRADIENT_ANALYTIC &&
-              p->components && n_parts(p) > 0;
+  int split = gradients && analytic_of(p, s) && p->components && n_parts(p) > 0;
   int epigraph = split && p->n_components[objective] > 1;
   int split_eps = split && isfinite(eps) && p->n_components[1 - objective] > 1;
   size_t n = p->n, nn = n + (epigraph ? 1 : 0);
